@@ -46,6 +46,14 @@ struct Slot {
     h_up: f64,
 }
 
+/// What a [`GearMesh`] carries between steps (see [`GearMesh::memory`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshMemory {
+    film_upper_m: f64,
+    film_upper_pending_m: f64,
+    last_force: [(u32, f64); 2],
+}
+
 /// Gear mesh over a pair law `P`.
 #[derive(Debug, Clone)]
 pub struct GearMesh<P> {
@@ -124,6 +132,31 @@ impl<P: PairLaw> GearMesh<P> {
         } else {
             0.0
         }
+    }
+
+    /// The pairs in contact after the latest [`MeshLaw::prepare`]: (pinion tooth, mesh
+    /// position s (m), cracked) per slot.
+    pub fn slot_pairs(&self) -> [Option<(u32, f64, bool)>; 2] {
+        self.slots.map(|s| s.map(|s| (s.tooth, s.s_m, s.cracked)))
+    }
+
+    /// The state the mesh carries from one step to the next (lagged film limit, last pair
+    /// forces). A driver that repeats a step (the coupled check mode iterates each step until
+    /// the film and the dynamics agree) takes it before the step and restores it before
+    /// every repetition, so each pass starts from the same previous step.
+    pub fn memory(&self) -> MeshMemory {
+        MeshMemory {
+            film_upper_m: self.film_upper_m,
+            film_upper_pending_m: self.film_upper_pending_m,
+            last_force: self.last_force,
+        }
+    }
+
+    /// Restore a state taken by [`GearMesh::memory`].
+    pub fn restore(&mut self, m: MeshMemory) {
+        self.film_upper_m = m.film_upper_m;
+        self.film_upper_pending_m = m.film_upper_pending_m;
+        self.last_force = m.last_force;
     }
 
     /// Load sharing at a positive deflection: forces and slopes per slot.

@@ -211,9 +211,6 @@ impl Newmark {
                 - a_db2 * ev.friction_n[1];
             let jac = 1.0 + a_da * dphi - a_db1 * df1 - a_db2 * df2;
             iterations += 1;
-            if iterations > 90 {
-                eprintln!("it {iterations} eps {eps:e} res {res:e} jac {jac:e} lo {lo:e} hi {hi:e} F {:e}", ev.mesh_force_n);
-            }
             if !(res.is_finite() && jac.is_finite()) {
                 return Err(DynamicsError::NonFinite { time_s: t_new });
             }
