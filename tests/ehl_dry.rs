@@ -44,13 +44,13 @@ fn dry_matches_hertz_and_closed_form_compliance() {
             );
             let kc = dry_compliance_m_per_n(f, 0.03, c.r_eq_m, E_RED, x0);
             assert!(
-                (d.compliance_m_per_n / kc - 1.0).abs() < 0.01,
+                (d.compliance_m_per_n / kc - 1.0).abs() < 2e-3,
                 "compliance {} vs {}",
                 d.compliance_m_per_n,
                 kc
             );
             let h0 = dry_approach_m(c.w_n_per_m(), c.r_eq_m, E_RED, x0);
-            assert!((d.h0_m / h0 - 1.0).abs() < 0.01, "h0 {} vs {}", d.h0_m, h0);
+            assert!((d.h0_m / h0 - 1.0).abs() < 2e-3, "h0 {} vs {}", d.h0_m, h0);
             // load balance and complementarity
             let dx = d.x_m[1] - d.x_m[0];
             let load: f64 = d.p_pa.iter().sum::<f64>() * dx;
@@ -167,4 +167,53 @@ fn ehl_compliance_light_load_matches_finite_difference() {
         e.compliance_m_per_n,
         kc
     );
+}
+
+/// Along a load axis (as in a map, 100 N to 30 kN, each solve on its own grid): the compliance
+/// (exact derivative of the discrete problem, no finite differences) stays within 0.1 % of the
+/// closed form with a smooth (load-independent) ratio, and a central difference of the solved
+/// h0(F) over +-0.5 % agrees with it within 0.1 %. Whatever the lubricated domain of the
+/// workspace (the map widens it to hundreds of b at light load), the dry result is the same.
+#[test]
+fn dry_compliance_smooth_along_load_axis() {
+    let x0 = 2e-3;
+    let base = SolverSettings {
+        nodes: 1025,
+        x0_m: x0,
+        ..Default::default()
+    };
+    let wide = SolverSettings {
+        x_in_over_b: -300.0,
+        x_out_over_b: 20.0,
+        ..base
+    };
+    let mut ws = EhlWorkspace::new(&base).unwrap();
+    let mut ws_wide = EhlWorkspace::new(&wide).unwrap();
+    let mut ratios = Vec::new();
+    for k in 0..25 {
+        let f = 100.0 * (300.0f64).powf(k as f64 / 24.0);
+        let c = contact(f);
+        let d = ws.solve_dry(&c).unwrap();
+        let dw = ws_wide.solve_dry(&c).unwrap();
+        assert_eq!(d.h0_m, dw.h0_m);
+        assert_eq!(d.compliance_m_per_n, dw.compliance_m_per_n);
+        let kc = dry_compliance_m_per_n(f, 0.03, c.r_eq_m, E_RED, x0);
+        ratios.push(d.compliance_m_per_n / kc);
+        let e = 5e-3;
+        let hp = ws.solve_dry(&contact(f * (1.0 + e))).unwrap().h0_m;
+        let hm = ws.solve_dry(&contact(f * (1.0 - e))).unwrap().h0_m;
+        let fd = (hp - hm) / (2.0 * e * f);
+        assert!(
+            (d.compliance_m_per_n / fd - 1.0).abs() < 1e-3,
+            "F {f}: compliance {} vs FD of h0(F) {fd}",
+            d.compliance_m_per_n
+        );
+    }
+    for (k, r) in ratios.iter().enumerate() {
+        assert!((r - 1.0).abs() < 1e-3, "load {k}: ratio to closed form {r}");
+    }
+    // smooth: second differences of the ratio along the (geometric) axis are tiny
+    for w in ratios.windows(3) {
+        assert!((w[0] - 2.0 * w[1] + w[2]).abs() < 1e-5, "{w:?}");
+    }
 }

@@ -1,14 +1,41 @@
 //! Dry line contact with the same elastic model (Polonsky & Keer 1999 conjugate gradient,
 //! DC-FFT products): `p >= 0`, gap `>= 0`, `p * gap = 0`, load balance eq. 16.
+//!
+//! # Grid
+//! The dry problem is solved on its own uniform grid of `nodes` nodes over
+//! `[-DRY_HALF_DOMAIN, DRY_HALF_DOMAIN]` Hertz half-widths of the load being solved
+//! (independent of the lubricated domain, which at light loads is widened to tens or hundreds
+//! of `b` and would leave only a few nodes in the contact). In these units the discrete problem
+//! is the same for every load (dimensionless load `pi/2`, unit curvature): the dimensionless
+//! pressure and rigid shift `Hc` are load independent and
+//! `h0(F) = -(b^2/R) (Hc + (1/2) ln(b/x0))` is an exactly smooth function of `F` along a map's
+//! load axis (no grid-alignment jitter).
+//!
+//! # Compliance (eq. 9)
+//! `dh0/dF` is the exact derivative of the discrete dry problem at fixed grid with the active
+//! set (loaded nodes `C`) fixed at the solution: differentiating `gap_i = 0` (i in C) and the
+//! load balance gives `M_CC dP = -dHc 1`, `dX sum dP = dload` with the compliance matrix
+//! `M = -K/pi`, so one extra linear solve `M_CC v = 1` (conjugate gradient with DC-FFT
+//! products; `M_CC` is symmetric positive definite for a contact narrower than the kernel's
+//! reference length) gives `dHc/dload = -1/(dX sum v)`. This is the discrete analogue of the
+//! flat-punch increment of a Hertz contact (the contact-width change does not contribute at
+//! first order because the pressure vanishes at the edges), whose continuum value is the closed
+//! form `(4/(pi E' L)) ln(2 x0/b)`. The former central difference of two solves at F(1 +- 1 %)
+//! on the workspace grid mixed in active-set changes (1.65 % noise at 150 N on a widened
+//! lubricated grid).
 
+use super::kernel::ElasticKernel;
 use super::solver::EhlWorkspace;
 use super::{ContactInput, EhlError};
 use std::f64::consts::PI;
 
+/// Half-extent of the dry grid in Hertz half-widths of the solved load.
+pub const DRY_HALF_DOMAIN: f64 = 1.25;
+
 /// Dry contact solution (SI units).
 #[derive(Debug, Clone)]
 pub struct DrySolution {
-    /// Node positions (m).
+    /// Node positions (m) of the dry grid (`nodes` nodes over `+-DRY_HALF_DOMAIN b`).
     pub x_m: Vec<f64>,
     /// Contact pressure (Pa).
     pub p_pa: Vec<f64>,
@@ -20,79 +47,55 @@ pub struct DrySolution {
     pub p_max_pa: f64,
     /// Contact half-width (m): half the extent of the loaded cells.
     pub half_width_m: f64,
-    /// `dh0/dF` (m/N), eq. 9, by central differences of two solves at F (1 +- 1%).
+    /// `dh0/dF` (m/N), eq. 9: exact derivative of the discrete dry problem with the active set
+    /// fixed (one extra linear solve, see the module documentation).
     pub compliance_m_per_n: f64,
     /// Conjugate-gradient iterations of the main solve.
     pub iterations: usize,
+    /// Conjugate-gradient iterations of the compliance solve.
+    pub compliance_iterations: usize,
     /// Hertz half-width (m).
     pub hertz_b_m: f64,
     /// Hertz pressure (Pa).
     pub hertz_p_pa: f64,
 }
 
-impl EhlWorkspace {
-    /// Dry contact solve (see [`DrySolution`]).
-    pub fn solve_dry(&mut self, c: &ContactInput) -> Result<DrySolution, EhlError> {
-        c.validate(false)?;
-        let b = c.hertz_b_m();
-        let ph = c.hertz_p_pa();
-        let hs = b * b / c.r_eq_m;
-        let (hc, it) = self.dry_core(1.0, c)?;
-        let lnb = (b / self.s.x0_m).ln();
-        let h0 = |hc: f64, f: f64| -hs * (hc + lnb * 0.5 * f);
-        let h0_m = h0(hc, 1.0);
-        let x_m: Vec<f64> = self.x.iter().map(|x| x * b).collect();
-        let p_pa: Vec<f64> = self.p.iter().map(|p| p * ph).collect();
-        let gap_m: Vec<f64> = self.h.iter().map(|g| g.max(0.0) * hs).collect();
-        let p_max_pa = p_pa.iter().cloned().fold(0.0, f64::max);
-        let (mut lo, mut hi) = (usize::MAX, 0);
-        for (i, &p) in self.p.iter().enumerate() {
-            if p > 0.0 {
-                lo = lo.min(i);
-                hi = hi.max(i);
-            }
+/// Grid, kernel and buffers of the dry problem (allocated once per workspace, on first use).
+#[derive(Debug)]
+pub(crate) struct DryGrid {
+    n: usize,
+    dx: f64,
+    x: Vec<f64>,
+    kern: ElasticKernel,
+    p: Vec<f64>,
+    gap: Vec<f64>,
+    y: Vec<f64>,
+    t: Vec<f64>,
+    r: Vec<f64>,
+    old: Vec<f64>,
+}
+
+impl DryGrid {
+    pub(crate) fn new(n: usize) -> Self {
+        let dx = 2.0 * DRY_HALF_DOMAIN / (n - 1) as f64;
+        let x = (0..n).map(|i| -DRY_HALF_DOMAIN + i as f64 * dx).collect();
+        Self {
+            n,
+            dx,
+            x,
+            kern: ElasticKernel::new(n, dx, 1.0),
+            p: vec![0.0; n],
+            gap: vec![0.0; n],
+            y: vec![0.0; n],
+            t: vec![0.0; n],
+            r: vec![0.0; n],
+            old: vec![0.0; n],
         }
-        let half_width_m = if hi >= lo {
-            0.5 * ((hi - lo) as f64 + 1.0) * self.dx * b
-        } else {
-            0.0
-        };
-        let d = 0.01;
-        let (hp, _) = self.dry_core(1.0 + d, c)?;
-        let (hm, _) = self.dry_core(1.0 - d, c)?;
-        let compliance_m_per_n = (h0(hp, 1.0 + d) - h0(hm, 1.0 - d)) / (2.0 * d * c.force_n);
-        // restore the main solution in the workspace buffers
-        let _ = self.dry_core(1.0, c)?;
-        let sol = DrySolution {
-            x_m,
-            p_pa,
-            gap_m,
-            h0_m,
-            p_max_pa,
-            half_width_m,
-            compliance_m_per_n,
-            iterations: it,
-            hertz_b_m: b,
-            hertz_p_pa: ph,
-        };
-        if !(sol.h0_m.is_finite()
-            && sol.compliance_m_per_n.is_finite()
-            && sol.p_pa.iter().all(|p| p.is_finite()))
-        {
-            return Err(EhlError::NonFinite {
-                what: "dry solution",
-                iteration: it,
-                force_n: c.force_n,
-                r_eq_m: c.r_eq_m,
-                u_entrain_m_s: 0.0,
-            });
-        }
-        Ok(sol)
     }
 
-    /// Polonsky-Keer CG for load fraction `f` of the reference Hertz load (grid in units of the
-    /// reference b). Leaves P in self.p and the gap in self.h; returns (Hc, iterations).
-    fn dry_core(&mut self, f: f64, c: &ContactInput) -> Result<(f64, usize), EhlError> {
+    /// Polonsky-Keer CG for the dimensionless problem (load `f pi/2`, unit curvature, grid in
+    /// units of the b of the load `f = 1`). Leaves P in `p` and the gap in `gap`; returns (Hc, its).
+    fn solve(&mut self, f: f64, tol: f64) -> Result<(f64, usize), usize> {
         let n = self.n;
         let load = 0.5 * PI * f;
         let dx = self.dx;
@@ -105,12 +108,10 @@ impl EhlWorkspace {
             } else {
                 0.0
             };
+            self.t[i] = 0.0;
         }
-        let mut t = vec![0.0; n];
-        let mut r = vec![0.0; n];
         let mut g_old = 1.0;
         let mut delta = 0.0;
-        let tol = self.s.tol_p.min(1e-8);
         let max_it = 20 * n;
         for it in 0..max_it {
             // gap without rigid shift: X^2/2 - K P/pi
@@ -118,60 +119,59 @@ impl EhlWorkspace {
             let mut gsum = 0.0;
             let mut nc = 0usize;
             for i in 0..n {
-                self.h[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
+                self.gap[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
                 if self.p[i] > 0.0 {
-                    gsum += self.h[i];
+                    gsum += self.gap[i];
                     nc += 1;
                 }
             }
             let gbar = if nc > 0 { gsum / nc as f64 } else { 0.0 };
             let mut gg = 0.0;
             for i in 0..n {
-                self.h[i] -= gbar;
+                self.gap[i] -= gbar;
                 if self.p[i] > 0.0 {
-                    gg += self.h[i] * self.h[i];
+                    gg += self.gap[i] * self.gap[i];
                 }
             }
             for i in 0..n {
-                t[i] = if self.p[i] > 0.0 {
-                    self.h[i] + delta * (gg / g_old) * t[i]
+                self.t[i] = if self.p[i] > 0.0 {
+                    self.gap[i] + delta * (gg / g_old) * self.t[i]
                 } else {
                     0.0
                 };
             }
             g_old = gg.max(1e-300);
             // r = M t with M = -K/pi (compliance, increases the gap)
-            self.kern.convolve(&t, &mut r);
+            self.kern.convolve(&self.t, &mut self.r);
             let mut rsum = 0.0;
-            for v in r.iter_mut() {
+            for v in self.r.iter_mut() {
                 *v = -*v / PI;
             }
             for i in 0..n {
                 if self.p[i] > 0.0 {
-                    rsum += r[i];
+                    rsum += self.r[i];
                 }
             }
             let rbar = if nc > 0 { rsum / nc as f64 } else { 0.0 };
             let (mut num, mut den) = (0.0, 0.0);
             for i in 0..n {
                 if self.p[i] > 0.0 {
-                    r[i] -= rbar;
-                    num += self.h[i] * t[i];
-                    den += r[i] * t[i];
+                    self.r[i] -= rbar;
+                    num += self.gap[i] * self.t[i];
+                    den += self.r[i] * self.t[i];
                 }
             }
             let tau = if den != 0.0 { num / den } else { 0.0 };
-            let mut dsum = 0.0;
-            let old: Vec<f64> = self.p.clone();
+            self.old.copy_from_slice(&self.p);
             for i in 0..n {
                 if self.p[i] > 0.0 {
-                    self.p[i] = (self.p[i] - tau * t[i]).max(0.0);
+                    self.p[i] = (self.p[i] - tau * self.t[i]).max(0.0);
                 }
             }
             let mut overlap = false;
             for i in 0..n {
-                if old[i] <= 0.0 && self.h[i] < 0.0 {
-                    self.p[i] -= tau * self.h[i];
+                if self.old[i] <= 0.0 && self.gap[i] < 0.0 {
+                    self.p[i] -= tau * self.gap[i];
                     overlap = true;
                 }
             }
@@ -185,9 +185,9 @@ impl EhlWorkspace {
             for p in self.p.iter_mut() {
                 *p *= load / s;
             }
-            let mut psum = 0.0;
+            let (mut dsum, mut psum) = (0.0, 0.0);
             for i in 0..n {
-                dsum += (self.p[i] - old[i]).abs();
+                dsum += (self.p[i] - self.old[i]).abs();
                 psum += self.p[i];
             }
             if dsum / psum < tol && it > 2 {
@@ -195,21 +195,84 @@ impl EhlWorkspace {
                 self.kern.convolve(&self.p, &mut self.y);
                 let (mut s0, mut m0) = (0.0, 0usize);
                 for i in 0..n {
-                    self.h[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
+                    self.gap[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
                     if self.p[i] > 0.0 {
-                        s0 += self.h[i];
+                        s0 += self.gap[i];
                         m0 += 1;
                     }
                 }
                 let hc = -s0 / m0.max(1) as f64;
-                for v in self.h.iter_mut() {
+                for v in self.gap.iter_mut() {
                     *v += hc;
                 }
                 return Ok((hc, it + 1));
             }
         }
-        Err(EhlError::NotConverged {
-            iterations: max_it,
+        Err(max_it)
+    }
+
+    /// `dHc/dload` at the current solution with the active set `C = {p > 0}` fixed: CG on
+    /// `M_CC v = 1` (`M = -K/pi`), then `dHc/dload = -1/(dX sum v)`. Returns (value, its).
+    fn dhc_dload(&mut self) -> Result<(f64, usize), usize> {
+        let n = self.n;
+        // v in self.old, residual in self.gap-sized buffers: reuse t (direction), r (M t),
+        // y (residual)
+        let act: Vec<bool> = self.p.iter().map(|p| *p > 0.0).collect();
+        let nc = act.iter().filter(|a| **a).count();
+        if nc == 0 {
+            return Err(0);
+        }
+        for i in 0..n {
+            self.old[i] = 0.0;
+            self.y[i] = if act[i] { 1.0 } else { 0.0 };
+            self.t[i] = self.y[i];
+        }
+        let mut rr: f64 = nc as f64;
+        let r0 = rr.sqrt();
+        let max_it = 4 * n;
+        for it in 0..max_it {
+            if rr.sqrt() <= 1e-13 * r0 {
+                let s: f64 = self.old.iter().sum();
+                return Ok((-1.0 / (self.dx * s), it));
+            }
+            self.kern.convolve(&self.t, &mut self.r);
+            let mut tmt = 0.0;
+            for i in 0..n {
+                self.r[i] = if act[i] { -self.r[i] / PI } else { 0.0 };
+                tmt += self.t[i] * self.r[i];
+            }
+            if tmt.is_nan() || tmt <= 0.0 {
+                return Err(it);
+            }
+            let a = rr / tmt;
+            let mut rr_new = 0.0;
+            for i in 0..n {
+                self.old[i] += a * self.t[i];
+                self.y[i] -= a * self.r[i];
+                rr_new += self.y[i] * self.y[i];
+            }
+            let bta = rr_new / rr;
+            rr = rr_new;
+            for i in 0..n {
+                self.t[i] = self.y[i] + bta * self.t[i];
+            }
+        }
+        Err(max_it)
+    }
+}
+
+impl EhlWorkspace {
+    /// Dry contact solve (see [`DrySolution`] and the module documentation of `ehl::dry`).
+    pub fn solve_dry(&mut self, c: &ContactInput) -> Result<DrySolution, EhlError> {
+        c.validate(false)?;
+        let b = c.hertz_b_m();
+        let ph = c.hertz_p_pa();
+        let hs = b * b / c.r_eq_m;
+        let tol = self.s.tol_p.min(1e-8);
+        let x0 = self.s.x0_m;
+        let n = self.n;
+        let not_conv = |it: usize| EhlError::NotConverged {
+            iterations: it,
             residual_p: f64::NAN,
             residual_w: 0.0,
             force_n: c.force_n,
@@ -219,6 +282,88 @@ impl EhlWorkspace {
             moes_m: f64::NAN,
             moes_l: f64::NAN,
             nodes: n,
-        })
+        };
+        let g = self.dry_grid();
+        let (hc, it) = g.solve(1.0, tol).map_err(not_conv)?;
+        let lnb = (b / x0).ln();
+        // h0 = -hs (Hc + lnb * sum P dX / pi), sum P dX = pi/2
+        let h0_m = -hs * (hc + 0.5 * lnb);
+        // compliance: load = (pi/2) F/F_ref on the fixed grid of F_ref = F
+        let (dhc, cit) = g.dhc_dload().map_err(not_conv)?;
+        let dh0_dload = -hs * (dhc + lnb / PI);
+        let compliance_m_per_n = dh0_dload * 0.5 * PI / c.force_n;
+        let x_m: Vec<f64> = g.x.iter().map(|x| x * b).collect();
+        let p_pa: Vec<f64> = g.p.iter().map(|p| p * ph).collect();
+        let gap_m: Vec<f64> = g.gap.iter().map(|v| v.max(0.0) * hs).collect();
+        let p_max_pa = p_pa.iter().cloned().fold(0.0, f64::max);
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for (i, &p) in g.p.iter().enumerate() {
+            if p > 0.0 {
+                lo = lo.min(i);
+                hi = hi.max(i);
+            }
+        }
+        let half_width_m = if hi >= lo {
+            0.5 * ((hi - lo) as f64 + 1.0) * g.dx * b
+        } else {
+            0.0
+        };
+        let sol = DrySolution {
+            x_m,
+            p_pa,
+            gap_m,
+            h0_m,
+            p_max_pa,
+            half_width_m,
+            compliance_m_per_n,
+            iterations: it,
+            compliance_iterations: cit,
+            hertz_b_m: b,
+            hertz_p_pa: ph,
+        };
+        if !(sol.h0_m.is_finite()
+            && sol.compliance_m_per_n.is_finite()
+            && sol.compliance_m_per_n > 0.0
+            && sol.p_pa.iter().all(|p| p.is_finite()))
+        {
+            return Err(EhlError::NonFinite {
+                what: "dry solution",
+                iteration: it,
+                force_n: c.force_n,
+                r_eq_m: c.r_eq_m,
+                u_entrain_m_s: 0.0,
+            });
+        }
+        Ok(sol)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fixed-active-set derivative `dHc/dload` equals a central difference of two dry
+    /// solves on the same grid at load `(pi/2)(1 +- d)` whose active sets are identical to the
+    /// base solution's (so the difference measures the same smooth branch), solved to 1e-13.
+    #[test]
+    fn compliance_solve_matches_careful_finite_difference() {
+        for n in [200usize, 1024] {
+            let mut g = DryGrid::new(n);
+            let (_, _) = g.solve(1.0, 1e-13).unwrap();
+            let act: Vec<bool> = g.p.iter().map(|p| *p > 0.0).collect();
+            let (dhc, _) = g.dhc_dload().unwrap();
+            let d = 1e-5;
+            let (hp, _) = g.solve(1.0 + d, 1e-13).unwrap();
+            let act_p: Vec<bool> = g.p.iter().map(|p| *p > 0.0).collect();
+            let (hm, _) = g.solve(1.0 - d, 1e-13).unwrap();
+            let act_m: Vec<bool> = g.p.iter().map(|p| *p > 0.0).collect();
+            assert!(
+                act == act_p && act == act_m,
+                "active set changed at n = {n}"
+            );
+            let fd = (hp - hm) / (2.0 * d * 0.5 * PI);
+            println!("n {n}: dHc/dload {dhc} fd {fd} rel {:e}", dhc / fd - 1.0);
+            assert!((dhc / fd - 1.0).abs() < 1e-8, "n {n}: {dhc} vs {fd}");
+        }
     }
 }

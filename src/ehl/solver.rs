@@ -16,6 +16,7 @@
 //! (DC-FFT for the elastic part) inside right-preconditioned GMRES.
 
 use super::band::BandLu;
+use super::dry::DryGrid;
 use super::kernel::{strip_log_integral, ElasticKernel};
 use super::reference;
 use super::{ContactInput, EhlError, EhlSolution, Lubricant, SolverSettings, Upwind};
@@ -345,6 +346,8 @@ pub struct EhlWorkspace {
     prec_valid: bool,
     prec_active: Vec<bool>,
     prec_scales: Option<Scales>,
+    /// Dry-contact grid (created on the first dry solve).
+    dry: Option<Box<DryGrid>>,
 }
 
 impl EhlWorkspace {
@@ -413,7 +416,14 @@ impl EhlWorkspace {
             prec_valid: false,
             prec_active: vec![false; n],
             prec_scales: None,
+            dry: None,
         })
+    }
+
+    /// The dry-contact grid (same node count), allocated on first use.
+    pub(crate) fn dry_grid(&mut self) -> &mut DryGrid {
+        let n = self.n;
+        self.dry.get_or_insert_with(|| Box::new(DryGrid::new(n)))
     }
 
     /// The settings this workspace was built for.

@@ -125,6 +125,8 @@ pub fn solve_point(
             iterations: s.iterations as i64,
         })
         .map_err(|e| e.to_string());
+    // the dry contact is solved on its own grid (+-1.25 of its Hertz half-width, independent of
+    // the widened lubricated domain of `ws`) with the exact discrete compliance dh0/dF
     let dry = (i_speed == 0).then(|| {
         ws.solve_dry(&c)
             .map(|d| DryPoint {

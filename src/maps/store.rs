@@ -136,6 +136,13 @@ pub struct ContactMap {
     pub provenance: MapProvenance,
 }
 
+/// Revision of the contact solvers (`crate::ehl`) whose results a map holds; part of the
+/// physics hash. Bump it whenever a solver change alters map contents.
+/// 1 (absent): up to the dry compliance by finite differences and the film-constant Eyring
+/// viscosity. 2: dry contact on its own self-similar grid with the exact compliance; exact
+/// Ree-Eyring generalized Reynolds flow and shear stress.
+pub const EHL_SOLVER_REVISION: i64 = 2;
+
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
 /// (gear, material, lubricant, EHL settings, map axes, the crack's shape, the torque that
 /// scales the load axis), without what it does not (dynamics, simulation, operating speed,
@@ -143,6 +150,12 @@ pub struct ContactMap {
 pub fn physics_toml(cfg: &Config) -> String {
     let mut v = toml::Value::try_from(cfg).expect("config serialises");
     let t = v.as_table_mut().expect("table");
+    // the solver's own revision: maps built by an older solver are refused
+    // ("ehl_solver_revision: absent (map) vs N (config)") and the default map is rebuilt
+    t.insert(
+        "ehl_solver_revision".into(),
+        toml::Value::Integer(EHL_SOLVER_REVISION),
+    );
     for k in ["description", "dynamics", "stiffness", "simulation"] {
         t.remove(k);
     }
