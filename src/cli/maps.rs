@@ -100,6 +100,31 @@ pub fn default_map_path(config_path: Option<&Path>, cfg: &Config) -> PathBuf {
     PathBuf::from("maps").join(format!("{stem}-{}.h5", &hash[..12]))
 }
 
+/// The map a command uses: `--maps FILE` (must exist), or the configuration's default map,
+/// built first (with its progress bar) when missing. Checked against the config's physics.
+pub fn load_or_build_map(
+    config_path: Option<&Path>,
+    cfg: &Config,
+    maps: Option<&Path>,
+) -> Result<(ContactMap, PathBuf)> {
+    let path = maps
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| default_map_path(config_path, cfg));
+    if !path.exists() {
+        if maps.is_some() {
+            bail!("map file {} does not exist", path.display());
+        }
+        eprintln!(
+            "default map {} is missing: building it (once)",
+            path.display()
+        );
+        build_map(cfg, &path, None, None, None)?;
+    }
+    let m = ContactMap::read(&path).with_context(|| format!("reading map {}", path.display()))?;
+    m.check_physics(cfg, &path.display().to_string())?;
+    Ok((m, path))
+}
+
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
     let (i, n) = s
         .split_once('/')

@@ -1,6 +1,7 @@
 //! Argument parsing (clap) and dispatch. Errors are `anyhow` with context here; the
 //! library returns typed errors.
 
+mod check;
 mod ehl;
 pub mod maps;
 mod modes;
@@ -33,6 +34,8 @@ enum Command {
     Maps(maps::Command),
     /// The fast stage: 6-DOF tribo-dynamic simulation over the maps (eqs. 1-4, 12-13).
     Simulate(simulate::Args),
+    /// The surrogate against the fully coupled model (EHL solved in every step) over one window.
+    Check(check::Args),
     /// Natural frequencies and mode shapes of the linearised model.
     Modes(modes::Args),
     /// Condition indicators against crack severity per model (paper figure 9).
@@ -49,6 +52,7 @@ pub fn run() -> Result<()> {
         Command::Ehl(a) => ehl::run(a),
         Command::Maps(c) => maps::run(c),
         Command::Simulate(a) => simulate::run(a),
+        Command::Check(a) => check::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Spectrum(a) => spectrum::run(a),

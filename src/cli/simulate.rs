@@ -1,16 +1,15 @@
 //! `tribogear simulate`: the fast stage. With no arguments: the paper's case (tdc, 70 %
 //! crack, 2400 rpm), building the default map first if it is missing.
 
-use super::maps::{build_map, default_map_path};
+use super::maps::load_or_build_map;
 use super::{load_config, ConfigArg};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::path::PathBuf;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::case::simulate;
 use tribogear::io::output::{simulation_csv, write_simulation_h5, Summary};
-use tribogear::maps::ContactMap;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -107,24 +106,11 @@ pub fn run(a: Args) -> Result<()> {
     let map = if model == ContactModel::Hertz {
         None
     } else {
-        let path = a
-            .maps
-            .clone()
-            .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg));
-        if !path.exists() {
-            if a.maps.is_some() {
-                bail!("map file {} does not exist", path.display());
-            }
-            eprintln!(
-                "default map {} is missing: building it (once)",
-                path.display()
-            );
-            build_map(&cfg, &path, None, None, None)?;
-        }
-        let m =
-            ContactMap::read(&path).with_context(|| format!("reading map {}", path.display()))?;
-        m.check_physics(&cfg, &path.display().to_string())?;
-        Some((m, path))
+        Some(load_or_build_map(
+            a.config.config.as_deref(),
+            &cfg,
+            a.maps.as_deref(),
+        )?)
     };
     let pb = ProgressBar::new(0);
     pb.set_style(

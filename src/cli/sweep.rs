@@ -1,7 +1,7 @@
 //! `tribogear sweep`: the condition-indicator study of the paper's figure 9 (RMS and
 //! kurtosis of dte, z_p, x_p against crack severity, per model), cases in parallel.
 
-use super::maps::default_map_path;
+use super::maps::load_or_build_map;
 use super::{load_config, ConfigArg};
 use anyhow::{bail, Context, Result};
 use indicatif::{ParallelProgressIterator, ProgressBar};
@@ -11,7 +11,6 @@ use std::path::PathBuf;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::case::simulate;
 use tribogear::io::output::Summary;
-use tribogear::maps::ContactMap;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -210,17 +209,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let needs_map = models.iter().any(|m| *m != ContactModel::Hertz);
     let map = if needs_map {
-        let path = a
-            .maps
-            .clone()
-            .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg));
-        let m = ContactMap::read(&path).with_context(|| {
-            format!(
-                "reading map {} (build it with `tribogear maps build`)",
-                path.display()
-            )
-        })?;
-        m.check_physics(&cfg, &path.display().to_string())?;
+        let (m, _) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
         Some(m)
     } else {
         None

@@ -141,6 +141,93 @@ where
     Ok((rec, t0.elapsed().as_secs_f64()))
 }
 
+/// Everything a case needs before the time loop, from the configuration: structure, plant,
+/// integration settings and mesh constants. Shared by [`simulate`] and the check mode.
+#[derive(Debug, Clone)]
+pub struct CaseSetup {
+    /// Pair geometry.
+    pub pair: GearPair,
+    /// Structural stiffness model at the case's crack severity.
+    pub structure: MeshStiffness,
+    /// Tabulated k_li(s) of the healthy and the cracked pair.
+    pub table: StiffnessTable,
+    /// Mean healthy mesh stiffness (N/m): damping and the static start.
+    pub k_mean_n_per_m: f64,
+    /// Linear part of eqs. 1a-1f.
+    pub plant: Plant,
+    /// Time-integration settings.
+    pub settings: RunSettings,
+    /// Mesh damping c_m (N s/m).
+    pub mesh_damping_n_s_per_m: f64,
+    /// Cracked pinion tooth (None: healthy).
+    pub cracked_tooth: Option<u32>,
+}
+
+impl CaseSetup {
+    /// Set up the case of `cfg`.
+    pub fn new(cfg: &Config) -> Result<Self, CaseError> {
+        let structure = MeshStiffness::from_config(cfg, cfg.crack.severity)?;
+        let pair = structure.pair.clone();
+        let k_mean = MeshStiffness::from_config(cfg, 0.0)?
+            .revolution(cfg.stiffness.samples_per_mesh)
+            .map_err(crate::Error::from)?
+            .stats()
+            .mean;
+        let table = StiffnessTable::new(&structure, TABLE_POINTS).map_err(crate::Error::from)?;
+        let plant = plant_from_config(cfg, &pair, k_mean);
+        let settings = RunSettings {
+            omega_pinion_rad_s: rpm_to_rad_s(cfg.operating.pinion_speed_rpm),
+            teeth_pinion: pair.pinion.teeth,
+            steps_per_mesh: cfg.simulation.steps_per_mesh,
+            transient_revolutions: cfg.simulation.transient_revolutions,
+            revolutions: cfg.simulation.revolutions,
+        };
+        Ok(Self {
+            mesh_damping_n_s_per_m: mesh_damping_n_s_per_m(cfg, &pair, k_mean),
+            cracked_tooth: (cfg.crack.severity > 0.0).then_some(0),
+            pair,
+            structure,
+            table,
+            k_mean_n_per_m: k_mean,
+            plant,
+            settings,
+        })
+    }
+
+    /// The gear mesh over `law` with this case's constants.
+    pub fn mesh<P: PairLaw>(&self, cfg: &Config, law: P) -> GearMesh<P> {
+        GearMesh::new(
+            self.pair.clone(),
+            law,
+            self.settings.omega_pinion_rad_s,
+            cfg.gear.backlash_m,
+            self.mesh_damping_n_s_per_m,
+            self.cracked_tooth,
+        )
+    }
+}
+
+/// The map law of the DDC (`lubricated = false`) or TDC model over `map`, after checking that
+/// the map was built for the physics of `cfg`.
+pub fn map_law(
+    cfg: &Config,
+    map: &ContactMap,
+    table: StiffnessTable,
+    lubricated: bool,
+) -> Result<MapLaw, CaseError> {
+    map.check_physics(cfg, "(given map)")?;
+    Ok(MapLaw::new(
+        MapLookup::new(
+            map,
+            cfg.operating.pinion_speed_rpm,
+            lubricated,
+            cfg.maps.clamp,
+        )?,
+        table,
+        (!lubricated).then_some(cfg.dynamics.dry_friction_coefficient),
+    ))
+}
+
 /// Run the case of `cfg` (model, crack, speed, torque and window from the config) with the
 /// contact map `map` where the model needs one.
 pub fn simulate(
@@ -149,88 +236,44 @@ pub fn simulate(
     progress: impl FnMut(u64, u64),
 ) -> Result<Simulation, CaseError> {
     let model = cfg.simulation.model;
-    let structure = MeshStiffness::from_config(cfg, cfg.crack.severity)?;
-    let pair = structure.pair.clone();
-    let k_mean = MeshStiffness::from_config(cfg, 0.0)?
-        .revolution(cfg.stiffness.samples_per_mesh)
-        .map_err(crate::Error::from)?
-        .stats()
-        .mean;
-    let table = StiffnessTable::new(&structure, TABLE_POINTS).map_err(crate::Error::from)?;
-    let plant = plant_from_config(cfg, &pair, k_mean);
-    let speed = cfg.operating.pinion_speed_rpm;
-    let omega = rpm_to_rad_s(speed);
-    let settings = RunSettings {
-        omega_pinion_rad_s: omega,
-        teeth_pinion: pair.pinion.teeth,
-        steps_per_mesh: cfg.simulation.steps_per_mesh,
-        transient_revolutions: cfg.simulation.transient_revolutions,
-        revolutions: cfg.simulation.revolutions,
-    };
-    let cm = mesh_damping_n_s_per_m(cfg, &pair, k_mean);
-    let crack = (cfg.crack.severity > 0.0).then_some(0);
+    let cs = CaseSetup::new(cfg)?;
+    let (plant, settings, k_mean) = (&cs.plant, &cs.settings, cs.k_mean_n_per_m);
     let b = cfg.gear.backlash_m;
     let mu_dry = cfg.dynamics.dry_friction_coefficient;
-    let clamp = cfg.maps.clamp;
     // two pair-law types: a linear tabulated stiffness (hertz, traditional) and the map law
     // (tdc, ddc); each runs the same monomorphised time loop
     let (record, wall_s) = match model {
         ContactModel::Hertz | ContactModel::Traditional => {
             let law = if model == ContactModel::Hertz {
                 HertzLaw {
-                    table,
-                    hertz_n_per_m: structure.hertz_n_per_m,
+                    table: cs.table.clone(),
+                    hertz_n_per_m: cs.structure.hertz_n_per_m,
                     mu: mu_dry,
                 }
             } else {
                 let map = map.ok_or(CaseError::NeedsMap(model))?;
-                map.check_physics(cfg, "(given map)")?;
-                let dry = MapLaw::new(
-                    MapLookup::new(map, speed, false, clamp)?,
-                    table.clone(),
-                    Some(mu_dry),
-                );
-                let f_static = cfg.operating.pinion_torque_n_m / pair.pinion.base_m;
+                let dry = map_law(cfg, map, cs.table.clone(), false)?;
+                let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
                 HertzLaw {
-                    table: traditional_table(&pair, &table, &dry, f_static)
+                    table: traditional_table(&cs.pair, &cs.table, &dry, f_static)
                         .map_err(CaseError::StaticSharing)?,
                     hertz_n_per_m: f64::INFINITY,
                     mu: mu_dry,
                 }
             };
-            integrate(
-                &plant,
-                GearMesh::new(pair.clone(), law, omega, b, cm, crack),
-                &settings,
-                k_mean,
-                b,
-                progress,
-            )?
+            integrate(plant, cs.mesh(cfg, law), settings, k_mean, b, progress)?
         }
         ContactModel::Ddc | ContactModel::Tdc => {
             let map = map.ok_or(CaseError::NeedsMap(model))?;
-            map.check_physics(cfg, "(given map)")?;
-            let lubricated = model == ContactModel::Tdc;
-            let law = MapLaw::new(
-                MapLookup::new(map, speed, lubricated, clamp)?,
-                table,
-                (!lubricated).then_some(mu_dry),
-            );
-            integrate(
-                &plant,
-                GearMesh::new(pair.clone(), law, omega, b, cm, crack),
-                &settings,
-                k_mean,
-                b,
-                progress,
-            )?
+            let law = map_law(cfg, map, cs.table.clone(), model == ContactModel::Tdc)?;
+            integrate(plant, cs.mesh(cfg, law), settings, k_mean, b, progress)?
         }
     };
     Ok(Simulation {
         record,
-        settings,
+        settings: cs.settings,
         k_mean_n_per_m: k_mean,
-        plant,
+        plant: cs.plant,
         wall_s,
     })
 }

@@ -2,6 +2,7 @@
 //! load sharing and friction (eqs. 2, 12-13), and Newmark time integration.
 
 pub mod case;
+pub mod coupled;
 pub mod laws;
 pub mod mesh;
 pub mod model;

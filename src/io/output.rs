@@ -4,6 +4,8 @@
 use crate::analysis::indicators::Indicators;
 use crate::config::Config;
 use crate::dynamics::case::Simulation;
+use crate::dynamics::coupled::CheckOutcome;
+use crate::dynamics::run::Record;
 use crate::io::h5::{H5Error, H5Writer};
 use crate::provenance::Provenance;
 use serde::Serialize;
@@ -36,19 +38,10 @@ fn pairs(v: &[[f64; 2]]) -> Vec<f64> {
     v.iter().flat_map(|x| x.iter().copied()).collect()
 }
 
-/// Write the recorded window of `sim` to `path` (atomically). `map_hash` names the map used
-/// (physics hash), or "none".
-pub fn write_simulation_h5(
-    path: &Path,
-    cfg: &Config,
-    sim: &Simulation,
-    map_hash: &str,
-) -> Result<(), H5Error> {
-    let r = &sim.record;
-    let n = r.t.len();
-    let mut w = H5Writer::new();
+/// Root attributes every output file carries: program, commit, the full config and its
+/// hash, the map used (`map_hash`: physics hash or "none") and the case.
+pub fn put_provenance(w: &mut H5Writer, cfg: &Config, map_hash: &str) -> Result<(), H5Error> {
     let prov = Provenance::new(cfg);
-    w.attr_str("/", "format", "tribogear simulation")?;
     w.attr_str("/", "program", &prov.program)?;
     w.attr_str("/", "git_commit", &prov.git_commit)?;
     w.attr_str("/", "config_toml", &prov.config_toml)?;
@@ -62,16 +55,16 @@ pub fn write_simulation_h5(
     w.attr_f64("/", "crack", cfg.crack.severity)?;
     w.attr_f64("/", "speed_rpm", cfg.operating.pinion_speed_rpm)?;
     w.attr_f64("/", "torque_n_m", cfg.operating.pinion_torque_n_m)?;
-    w.attr_f64("/", "dt_s", sim.settings.dt_s())?;
-    w.attr_i64("/", "steps_per_mesh", sim.settings.steps_per_mesh as i64)?;
-    w.attr_f64(
-        "/",
-        "transient_revolutions",
-        sim.settings.transient_revolutions,
-    )?;
-    w.attr_f64("/", "k_mean_n_per_m", sim.k_mean_n_per_m)?;
     w.attr_str("/", "integrator", "Newmark average acceleration (gamma 1/2, beta 1/4), Newton on the mesh deflection, tolerance 1e-13 m")?;
-    w.dataset_f64("t", &r.t, &[n], "s")?;
+    Ok(())
+}
+
+/// The datasets of a recorded window under `prefix` ("" for the root, or a group such as
+/// "surrogate/"): t, the six coordinates, dte, mesh_force and the per-pair (n x 2) arrays.
+pub fn put_record(w: &mut H5Writer, prefix: &str, r: &Record) -> Result<(), H5Error> {
+    let n = r.t.len();
+    let at = |name: &str| format!("{prefix}{name}");
+    w.dataset_f64(&at("t"), &r.t, &[n], "s")?;
     let names = [
         ("theta_p", "rad"),
         ("theta_g", "rad"),
@@ -81,14 +74,61 @@ pub fn write_simulation_h5(
         ("x_g", "m"),
     ];
     for (i, (name, units)) in names.iter().enumerate() {
-        w.dataset_f64(name, &r.coordinate(i), &[n], units)?;
+        w.dataset_f64(&at(name), &r.coordinate(i), &[n], units)?;
     }
-    w.dataset_f64("dte", &r.dte, &[n], "m")?;
-    w.dataset_f64("mesh_force", &r.mesh_force, &[n], "N")?;
-    w.dataset_f64("tooth_force", &pairs(&r.tooth_force), &[n, 2], "N")?;
-    w.dataset_f64("mu", &pairs(&r.mu), &[n, 2], "1")?;
-    w.dataset_f64("h_c", &pairs(&r.h_c), &[n, 2], "m")?;
-    w.dataset_f64("s", &pairs(&r.s), &[n, 2], "m")?;
+    w.dataset_f64(&at("dte"), &r.dte, &[n], "m")?;
+    w.dataset_f64(&at("mesh_force"), &r.mesh_force, &[n], "N")?;
+    w.dataset_f64(&at("tooth_force"), &pairs(&r.tooth_force), &[n, 2], "N")?;
+    w.dataset_f64(&at("mu"), &pairs(&r.mu), &[n, 2], "1")?;
+    w.dataset_f64(&at("h_c"), &pairs(&r.h_c), &[n, 2], "m")?;
+    w.dataset_f64(&at("s"), &pairs(&r.s), &[n, 2], "m")?;
+    Ok(())
+}
+
+/// Write the recorded window of `sim` to `path` (atomically). `map_hash` names the map used
+/// (physics hash), or "none".
+pub fn write_simulation_h5(
+    path: &Path,
+    cfg: &Config,
+    sim: &Simulation,
+    map_hash: &str,
+) -> Result<(), H5Error> {
+    let mut w = H5Writer::new();
+    w.attr_str("/", "format", "tribogear simulation")?;
+    put_provenance(&mut w, cfg, map_hash)?;
+    w.attr_f64("/", "dt_s", sim.settings.dt_s())?;
+    w.attr_i64("/", "steps_per_mesh", sim.settings.steps_per_mesh as i64)?;
+    w.attr_f64(
+        "/",
+        "transient_revolutions",
+        sim.settings.transient_revolutions,
+    )?;
+    w.attr_f64("/", "k_mean_n_per_m", sim.k_mean_n_per_m)?;
+    put_record(&mut w, "", &sim.record)?;
+    w.write_atomic(path)
+}
+
+/// Write a check run: the surrogate and the coupled window under the groups `surrogate/`
+/// and `coupled/` (same datasets as a simulation file), atomically.
+pub fn write_check_h5(
+    path: &Path,
+    cfg: &Config,
+    check: &CheckOutcome,
+    map_hash: &str,
+) -> Result<(), H5Error> {
+    let mut w = H5Writer::new();
+    w.attr_str("/", "format", "tribogear check")?;
+    put_provenance(&mut w, cfg, map_hash)?;
+    w.attr_f64("/", "dt_s", check.settings.dt_s())?;
+    w.attr_i64("/", "steps_per_mesh", check.settings.steps_per_mesh as i64)?;
+    w.attr_i64("/", "warmup_steps", check.warmup_steps as i64)?;
+    w.attr_f64("/", "k_mean_n_per_m", check.k_mean_n_per_m)?;
+    for (name, run) in [("surrogate", &check.surrogate), ("coupled", &check.coupled)] {
+        put_record(&mut w, &format!("{name}/"), &run.record)?;
+        w.attr_f64(name, "wall_s", run.wall_s)?;
+        w.attr_i64(name, "contact_solves", run.contact_solves as i64)?;
+        w.attr_i64(name, "passes", run.passes as i64)?;
+    }
     w.write_atomic(path)
 }
 

@@ -1,0 +1,191 @@
+//! `tribogear check`: the surrogate against the fully coupled model over the same window
+//! (see `tribogear::dynamics::coupled`).
+
+use super::maps::load_or_build_map;
+use super::{load_config, ConfigArg};
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::PathBuf;
+use tribogear::analysis::indicators::Indicators;
+use tribogear::config::ContactModel;
+use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, WindowRun};
+use tribogear::io::output::write_check_h5;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Contact map file (default: the config's default map, built if missing).
+    #[arg(long, value_name = "FILE")]
+    maps: Option<PathBuf>,
+    /// Contact model compared (default: tdc).
+    #[arg(long, value_enum, default_value = "tdc")]
+    model: ModelArg,
+    /// Crack severity (overrides crack.severity).
+    #[arg(long, value_name = "X")]
+    crack: Option<f64>,
+    /// Pinion speed (rpm).
+    #[arg(long, value_name = "RPM")]
+    speed: Option<f64>,
+    /// Mesh periods in the compared window.
+    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    cycles: f64,
+    /// Mesh periods of the window before the cracked tooth engages.
+    #[arg(long, value_name = "N", default_value_t = 2.0)]
+    lead_cycles: f64,
+    /// Deformation-coordination tolerance of a coupled step (relative, eq. 19).
+    #[arg(long, value_name = "TOL", default_value_t = 1e-5)]
+    tol: f64,
+    /// Write both windows as HDF5 (groups surrogate/ and coupled/).
+    #[arg(long, value_name = "FILE.h5")]
+    out: Option<PathBuf>,
+    /// Print one JSON object to stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum ModelArg {
+    Tdc,
+    Ddc,
+}
+
+#[derive(Serialize)]
+struct Side {
+    dte: Indicators,
+    z_p: Indicators,
+    x_p: Indicators,
+    wall_s: f64,
+    steps: usize,
+    steps_per_s: f64,
+    contact_solves: u64,
+    passes_per_step: f64,
+    newton_iterations_per_step: f64,
+}
+
+impl Side {
+    fn of(r: &WindowRun) -> Self {
+        let steps = r.record.t.len();
+        Self {
+            dte: Indicators::of(&r.record.dte),
+            z_p: Indicators::of(&r.record.coordinate(2)),
+            x_p: Indicators::of(&r.record.coordinate(4)),
+            wall_s: r.wall_s,
+            steps,
+            steps_per_s: steps as f64 / r.wall_s,
+            contact_solves: r.contact_solves,
+            passes_per_step: r.passes as f64 / steps as f64,
+            newton_iterations_per_step: r.record.newton_iterations as f64 / steps as f64,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Report {
+    model: String,
+    crack: f64,
+    speed_rpm: f64,
+    cycles: f64,
+    dt_s: f64,
+    warmup_steps: usize,
+    force_tol: f64,
+    surrogate: Side,
+    coupled: Side,
+    diff: CheckDiff,
+    speedup: f64,
+    map: String,
+    config_hash: String,
+    git_commit: String,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let mut cfg = load_config(a.config.config.as_deref())?;
+    cfg.simulation.model = match a.model {
+        ModelArg::Tdc => ContactModel::Tdc,
+        ModelArg::Ddc => ContactModel::Ddc,
+    };
+    if let Some(x) = a.crack {
+        cfg.crack.severity = x;
+    }
+    if let Some(x) = a.speed {
+        cfg.operating.pinion_speed_rpm = x;
+    }
+    cfg.validate().context("command-line options")?;
+    if !(a.cycles.is_finite() && a.cycles > 0.0) {
+        anyhow::bail!("--cycles {}: must be > 0", a.cycles);
+    }
+    if !(a.tol > 0.0 && a.tol < 0.1) {
+        anyhow::bail!("--tol {}: must be in (0, 0.1)", a.tol);
+    }
+    let (map, path) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
+    let settings = CheckSettings {
+        cycles: a.cycles,
+        lead_cycles: a.lead_cycles.max(0.0),
+        force_tol: a.tol,
+        ..CheckSettings::default()
+    };
+    let pb = ProgressBar::new(0);
+    pb.set_style(
+        ProgressStyle::with_template(
+            "check (coupled) [{elapsed_precise}] {wide_bar} {pos}/{len} steps, ETA {eta}",
+        )
+        .expect("template"),
+    );
+    let out = check(&cfg, &map, &settings, |done, total| {
+        pb.set_length(total);
+        pb.set_position(done);
+    })?;
+    pb.finish_and_clear();
+    if let Some(p) = &a.out {
+        write_check_h5(p, &cfg, &out, &map.provenance.physics_hash)
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
+    let (s, c) = (Side::of(&out.surrogate), Side::of(&out.coupled));
+    let report = Report {
+        model: format!("{:?}", cfg.simulation.model).to_lowercase(),
+        crack: cfg.crack.severity,
+        speed_rpm: cfg.operating.pinion_speed_rpm,
+        cycles: a.cycles,
+        dt_s: out.settings.dt_s(),
+        warmup_steps: out.warmup_steps,
+        force_tol: a.tol,
+        speedup: (c.wall_s / c.steps as f64) / (s.wall_s / s.steps as f64),
+        diff: CheckDiff::of(&out.surrogate.record, &out.coupled.record),
+        surrogate: s,
+        coupled: c,
+        map: path.display().to_string(),
+        config_hash: cfg.hash_hex(),
+        git_commit: tribogear::provenance::GIT_COMMIT.into(),
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        let um = |x: f64| x * 1e6;
+        println!(
+            "tribogear check: model {}, crack {:.2}, {} rpm, {} mesh cycles ({} steps, dt {:.3e} s)",
+            report.model, report.crack, report.speed_rpm, report.cycles, report.coupled.steps, report.dt_s
+        );
+        for (name, side) in [
+            ("surrogate", &report.surrogate),
+            ("coupled", &report.coupled),
+        ] {
+            println!(
+                "  {name:<9} dte rms {:>8.4} um  p2p {:>8.4} um  kurtosis {:>7.4}  wall {:.3} s",
+                um(side.dte.rms),
+                um(side.dte.peak_to_peak),
+                side.dte.kurtosis,
+                side.wall_s
+            );
+        }
+        let d = &report.diff;
+        println!(
+            "  diff: rms {:.3e}, p2p {:.3e}, kurtosis {:.3e}, max |dDTE|/p2p {:.3e}, h_c {:.3e}, mu {:.3e}; speedup {:.0}",
+            d.dte_rms_rel, d.dte_peak_to_peak_rel, d.dte_kurtosis_rel, d.dte_max_abs_over_p2p, d.h_c_max_rel, d.mu_max_rel, report.speedup
+        );
+        if let Some(p) = &a.out {
+            println!("  written to {}", p.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,667 @@
+//! Check mode: the surrogate (map lookups) against the fully coupled model, in which every
+//! time step solves the contact problem of each tooth pair at its dynamic tooth force, the
+//! transient EHL problem of eq. 14 with its squeeze term from the previous time level (or the
+//! dry contact for the DDC model), and iterates load sharing and dynamics until they agree, as
+//! in the paper's numerical scheme (figure 3).
+//!
+//! Both windows start from the same state of a surrogate run (its start-up transient
+//! discarded) and run the same steps; only the pair law differs.
+//!
+//! Coupled step. For each pair in contact the contact approach a(F) of eq. 12
+//! (delta = F / k_li + a(F)) is linearised about the latest contact solution,
+//! a(F) ~ a_j + c_j (F - F_j); the Newmark step is solved with these linear laws (exactly as a
+//! surrogate step, load sharing by deformation coordination included); the contact problem is
+//! then solved at each new pair force F, and the pass is repeated until the deformation
+//! coordination residual |F / k_li + a(F) - delta|, expressed as a force through the pair
+//! stiffness, is below `force_tol` times the pair force for every pair (eq. 19's load
+//! criterion). The slope c_j starts at the steady compliance and is updated by secants
+//! within the step (the transient film is stiffer than the steady one at fixed history). The
+//! transient state of a pair is committed only when its step has converged.
+//!
+//! Conventions shared with the surrogate ([`super::laws::MapLaw`]) so that the two differ only
+//! by the contact solution: the approach datum a = h0(F) - h0(F_min) + F_min c_r (h0(F_min)
+//! here from an exact steady solve at the pair's position, where the surrogate interpolates
+//! it), the ramp below the lightest load F_min of the map (a numerical regularisation, not
+//! data; its compliance c_r is the map's at the largest load), eq. 2's h_c^max as the central
+//! film at F_min (exact steady solve), friction and film per step, film limit lagged one step.
+//! A pair's first step in contact (or its first above F_min) has no film history: it is solved
+//! steady.
+
+use super::case::{map_law, CaseError, CaseSetup};
+use super::mesh::PairLaw;
+use super::model::MeshLaw;
+use super::newmark::{DynamicsError, Newmark, State};
+use super::run::{static_start, Record, RunSettings};
+use crate::config::{Config, ContactModel};
+use crate::contact::{lubricant, settings_for, solver_settings, GearContact};
+use crate::ehl::{EhlError, EhlWorkspace, Lubricant, SolverSettings, TransientState};
+use crate::maps::{ContactMap, MapLookup};
+use rayon::prelude::*;
+
+/// Settings of a check run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckSettings {
+    /// Mesh periods in the compared window.
+    pub cycles: f64,
+    /// Mesh periods of the window before the cracked tooth engages (the window starts this
+    /// much before the end of the surrogate's start-up transient), so that the crack's
+    /// engagement lies inside the window.
+    pub lead_cycles: f64,
+    /// Deformation-coordination tolerance (relative to the pair force), eq. 19's 1e-5.
+    pub force_tol: f64,
+    /// Maximum coupling passes per step before the step fails.
+    pub max_passes: usize,
+}
+
+impl Default for CheckSettings {
+    fn default() -> Self {
+        Self {
+            cycles: 10.0,
+            lead_cycles: 2.0,
+            force_tol: 1e-5,
+            max_passes: 40,
+        }
+    }
+}
+
+/// One run of the compared window.
+#[derive(Debug, Clone)]
+pub struct WindowRun {
+    /// Recorded window (every step).
+    pub record: Record,
+    /// Wall time of the window's time loop (s).
+    pub wall_s: f64,
+    /// Contact solves (EHL or dry) over the window (0 for the surrogate).
+    pub contact_solves: u64,
+    /// Coupling passes over the window (1 per step for the surrogate).
+    pub passes: u64,
+}
+
+/// Result of a check.
+#[derive(Debug, Clone)]
+pub struct CheckOutcome {
+    /// Surrogate window.
+    pub surrogate: WindowRun,
+    /// Fully coupled window.
+    pub coupled: WindowRun,
+    /// Time-integration settings (step).
+    pub settings: RunSettings,
+    /// Steps of the start-up transient before the window.
+    pub warmup_steps: usize,
+    /// Mean healthy mesh stiffness (N/m).
+    pub k_mean_n_per_m: f64,
+}
+
+/// Errors of the check mode.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckError {
+    /// Set-up or surrogate failure.
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    /// Time integration failed.
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    /// Only the map models have a coupled counterpart.
+    #[error("check mode compares the map models tdc and ddc, not {0:?}")]
+    Model(ContactModel),
+    /// A contact solve failed inside the coupled loop.
+    #[error("contact solve failed at t = {time_s:e} s, pair at s = {s_m:e} m, F = {force_n} N: {source}")]
+    Contact {
+        /// Time (s).
+        time_s: f64,
+        /// Mesh position (m).
+        s_m: f64,
+        /// Pair force (N).
+        force_n: f64,
+        /// Solver error (with its residuals).
+        source: EhlError,
+    },
+    /// The coupling passes of a step did not converge.
+    #[error("coupled step at t = {time_s:e} s not converged after {passes} passes: deformation-coordination residual {residual:e} of the pair force (tolerance {tol:e}), pair forces {forces:?} N")]
+    NotConverged {
+        /// Time (s).
+        time_s: f64,
+        /// Passes done.
+        passes: usize,
+        /// Largest relative residual of the last pass.
+        residual: f64,
+        /// Tolerance.
+        tol: f64,
+        /// Pair forces of the last pass (N).
+        forces: [f64; 2],
+    },
+}
+
+/// Linearised contact law of one pair in the current step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairLin {
+    s_m: f64,
+    cracked: bool,
+    /// 1 / k_li (m/N)
+    flex_m_per_n: f64,
+    /// lightest map load F_min (N) and the ramp compliance c_r below it (m/N)
+    f_min_n: f64,
+    c_ramp_m_per_n: f64,
+    /// approach datum h0(F_min) at this position (m)
+    h0_ref_m: f64,
+    /// linearisation point: force (N), approach h0 (m), slope dh0/dF (m/N)
+    f_lin_n: f64,
+    h0_lin_m: f64,
+    c_lin_m_per_n: f64,
+    /// friction coefficient and central film at the linearisation point, h_c^max (m)
+    mu: f64,
+    h_c_m: f64,
+    h_up_m: f64,
+}
+
+impl PairLin {
+    /// Contact approach a(F) of the linear law (m).
+    fn approach_m(&self, f_n: f64) -> f64 {
+        self.h0_lin_m - self.h0_ref_m
+            + self.f_min_n * self.c_ramp_m_per_n
+            + self.c_lin_m_per_n * (f_n - self.f_lin_n)
+    }
+
+    /// F(delta) and dF/d delta: the linear law above F_min, the ramp below.
+    fn force(&self, delta_m: f64) -> (f64, f64) {
+        let k_lin = 1.0 / (self.flex_m_per_n + self.c_lin_m_per_n);
+        // delta = F flex + a(F) solved for F
+        let a0 = self.approach_m(0.0);
+        let f_lin = (delta_m - a0) * k_lin;
+        if f_lin >= self.f_min_n {
+            return (f_lin, k_lin);
+        }
+        let k_ramp = 1.0 / (self.flex_m_per_n + self.c_ramp_m_per_n);
+        let f_ramp = delta_m.max(0.0) * k_ramp;
+        if f_ramp < self.f_min_n {
+            (f_ramp, k_ramp)
+        } else {
+            // between the ramp's end and the linear law's start: held at F_min
+            (self.f_min_n, 0.0)
+        }
+    }
+}
+
+/// Pair law of the coupled window: the per-step linear laws set by the driver.
+#[derive(Debug, Clone)]
+struct CoupledLaw {
+    slots: [Option<PairLin>; 2],
+    lubricated: bool,
+    coulomb_mu: f64,
+}
+
+impl CoupledLaw {
+    fn slot(&self, s_m: f64, cracked: bool) -> Result<&PairLin, String> {
+        self.slots
+            .iter()
+            .flatten()
+            .find(|l| l.s_m == s_m && l.cracked == cracked)
+            .ok_or_else(|| {
+                format!("coupled law: no contact solution for the pair at s = {s_m:e} m")
+            })
+    }
+}
+
+impl PairLaw for CoupledLaw {
+    fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
+        Ok(self.slot(s_m, cracked)?.force(delta_m))
+    }
+    fn friction(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<f64, String> {
+        if self.lubricated {
+            Ok(self.slot(s_m, cracked)?.mu)
+        } else {
+            Ok(self.coulomb_mu)
+        }
+    }
+    fn film(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<(f64, f64), String> {
+        if self.lubricated {
+            let l = self.slot(s_m, cracked)?;
+            Ok((l.h_c_m, l.h_up_m))
+        } else {
+            Ok((0.0, 0.0))
+        }
+    }
+    // no squeeze damper: the squeeze film is in the transient EHL solution itself
+}
+
+/// Contact solution of one pair at one force.
+#[derive(Debug, Clone)]
+struct Solved {
+    h0_m: f64,
+    mu: f64,
+    h_c_m: f64,
+    state: Option<TransientState>,
+}
+
+/// The contact problem of one pinion tooth while it is in mesh.
+struct ToothContact {
+    tooth: u32,
+    ws: Option<EhlWorkspace>,
+    /// committed previous time level (lubricated), None before the first solve
+    prev: Option<TransientState>,
+    datum_ws: Option<EhlWorkspace>,
+    datum_state: Option<TransientState>,
+    /// linear law of the current step and whether its point was solved in this step
+    lin: Option<PairLin>,
+    fresh: bool,
+    /// solution of the latest pass, committed when the step converges
+    pending: Option<Solved>,
+}
+
+/// Everything the coupled driver needs to solve contacts.
+struct ContactSolver {
+    contact: GearContact,
+    lub: Lubricant,
+    base: SolverSettings,
+    speed_rpm: f64,
+    lubricated: bool,
+}
+
+impl ContactSolver {
+    fn workspace_for(&self, ws: &mut Option<EhlWorkspace>, want: &SolverSettings) {
+        if ws.as_ref().map(|w| w.settings() != want).unwrap_or(true) {
+            *ws = Some(EhlWorkspace::new(want).expect("validated config gives valid settings"));
+        }
+    }
+
+    /// Steady (or dry) solution at (F, s): h0 (m), compliance (m/N), h_c (m), mu, state.
+    fn steady(
+        &self,
+        ws: &mut Option<EhlWorkspace>,
+        warm: Option<&TransientState>,
+        force_n: f64,
+        s_m: f64,
+    ) -> Result<(f64, f64, Solved), EhlError> {
+        let c = self.contact.input(force_n, s_m, self.speed_rpm);
+        let want = settings_for(&self.base, &c, &self.lub);
+        let same = ws.as_ref().is_some_and(|w| w.settings() == &want);
+        self.workspace_for(ws, &want);
+        let w = ws.as_mut().expect("just made");
+        if self.lubricated {
+            let sol = match warm {
+                Some(st) if same && st.nodes() == want.nodes => {
+                    w.solve_steady_from(&c, &self.lub, st)?
+                }
+                _ => w.solve_steady(&c, &self.lub)?,
+            };
+            Ok((
+                sol.h0_m,
+                sol.compliance_m_per_n,
+                Solved {
+                    h0_m: sol.h0_m,
+                    mu: (sol.friction_force_n / force_n).abs(),
+                    h_c_m: sol.h_c_m,
+                    state: Some(sol.transient_state()),
+                },
+            ))
+        } else {
+            let d = w.solve_dry(&c)?;
+            Ok((
+                d.h0_m,
+                d.compliance_m_per_n,
+                Solved {
+                    h0_m: d.h0_m,
+                    mu: 0.0,
+                    h_c_m: 0.0,
+                    state: None,
+                },
+            ))
+        }
+    }
+
+    /// The contact at the new force: one backward-Euler step of eq. 14 from the committed
+    /// level, or steady when the pair has no history (or the contact is dry).
+    fn at_force(
+        &self,
+        t: &mut ToothContact,
+        force_n: f64,
+        s_m: f64,
+        dt_s: f64,
+    ) -> Result<Solved, EhlError> {
+        match (&t.prev, self.lubricated) {
+            (Some(prev), true) => {
+                let c = self.contact.input(force_n, s_m, self.speed_rpm);
+                let ws = t.ws.as_mut().expect("a pair with history has a workspace");
+                let (sol, state) = ws.solve_transient(&c, &self.lub, prev, dt_s)?;
+                Ok(Solved {
+                    h0_m: sol.h0_m,
+                    mu: (sol.friction_force_n / force_n).abs(),
+                    h_c_m: sol.h_c_m,
+                    state: Some(state),
+                })
+            }
+            _ => Ok(self.steady(&mut t.ws, None, force_n, s_m)?.2),
+        }
+    }
+}
+
+fn record_step(rec: &mut Record, state: &State, out: &super::newmark::StepOutput) {
+    rec.t.push(state.t);
+    rec.q.push(state.q);
+    rec.dte.push(out.eps_d);
+    rec.mesh_force.push(out.mesh.mesh_force_n);
+    rec.tooth_force.push(out.mesh.tooth_force_n);
+    rec.mu.push(out.mesh.mu);
+    rec.h_c.push(out.mesh.h_c_m);
+    rec.s.push(out.mesh.s_m);
+    rec.newton_iterations += out.iterations as u64;
+}
+
+/// Run the check of `cfg` (model tdc or ddc, crack, speed from the config) over `map`.
+/// `progress(done, total)` is called after every coupled step.
+pub fn check(
+    cfg: &Config,
+    map: &ContactMap,
+    cs_settings: &CheckSettings,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<CheckOutcome, CheckError> {
+    let model = cfg.simulation.model;
+    let lubricated = match model {
+        ContactModel::Tdc => true,
+        ContactModel::Ddc => false,
+        m => return Err(CheckError::Model(m)),
+    };
+    let cs = CaseSetup::new(cfg)?;
+    let b = cfg.gear.backlash_m;
+    let settings = cs.settings;
+    let dt = settings.dt_s();
+    let spm = settings.steps_per_mesh as f64;
+    let warmup = (settings.transient_steps() as f64 - cs_settings.lead_cycles * spm)
+        .max(0.0)
+        .round() as usize;
+    let window = (cs_settings.cycles * spm).round().max(1.0) as usize;
+    let plant = &cs.plant;
+    let nm = Newmark::new(plant, dt);
+
+    // surrogate: start-up transient (discarded), then the window
+    let law = map_law(cfg, map, cs.table.clone(), lubricated)?;
+    let lookup: MapLookup = law.lookup.clone();
+    let mut mesh = cs.mesh(cfg, law);
+    let mut state = static_start(plant, cs.k_mean_n_per_m, b);
+    nm.initial_acceleration(plant, &mut mesh, &mut state)?;
+    for _ in 0..warmup {
+        nm.step(plant, &mut mesh, &mut state)?;
+    }
+    let start = state;
+    let memory = mesh.memory();
+    let mut sur = WindowRun {
+        record: Record::default(),
+        wall_s: 0.0,
+        contact_solves: 0,
+        passes: window as u64,
+    };
+    let t0 = std::time::Instant::now();
+    for _ in 0..window {
+        let out = nm.step(plant, &mut mesh, &mut state)?;
+        record_step(&mut sur.record, &state, &out);
+    }
+    sur.wall_s = t0.elapsed().as_secs_f64();
+
+    // coupled: the same window from the same state
+    let solver = ContactSolver {
+        contact: GearContact::new(cfg, &cs.pair),
+        lub: lubricant(cfg),
+        base: solver_settings(cfg),
+        speed_rpm: cfg.operating.pinion_speed_rpm,
+        lubricated,
+    };
+    let (f_min, f_max) = lookup.load_range_n();
+    let mut cmesh = cs.mesh(
+        cfg,
+        CoupledLaw {
+            slots: [None, None],
+            lubricated,
+            coulomb_mu: cfg.dynamics.dry_friction_coefficient,
+        },
+    );
+    cmesh.restore(memory);
+    let mut state = start;
+    let mut teeth: Vec<ToothContact> = Vec::new();
+    let mut cou = WindowRun {
+        record: Record::default(),
+        wall_s: 0.0,
+        contact_solves: 0,
+        passes: 0,
+    };
+    let t0 = std::time::Instant::now();
+    for step in 0..window {
+        let t_new = state.t + dt;
+        let mem = cmesh.memory();
+        let s0 = state;
+        cmesh.prepare(t_new).map_err(|m| DynamicsError::Contact {
+            time_s: t_new,
+            message: m,
+        })?;
+        let pairs = cmesh.slot_pairs();
+        // pairs out of mesh lose their film history
+        teeth.retain(|t| pairs.iter().flatten().any(|p| p.0 == t.tooth));
+        for &(tooth, s_m, cracked) in pairs.iter().flatten() {
+            if !teeth.iter().any(|t| t.tooth == tooth) {
+                teeth.push(ToothContact {
+                    tooth,
+                    ws: None,
+                    prev: None,
+                    datum_ws: None,
+                    datum_state: None,
+                    lin: None,
+                    fresh: false,
+                    pending: None,
+                });
+            }
+            let t = teeth
+                .iter_mut()
+                .find(|t| t.tooth == tooth)
+                .expect("just added");
+            // datum and film limit at this position: exact steady solve at F_min
+            let (h0_ref, _, datum) = solver
+                .steady(&mut t.datum_ws, t.datum_state.as_ref(), f_min, s_m)
+                .map_err(|e| CheckError::Contact {
+                    time_s: t_new,
+                    s_m,
+                    force_n: f_min,
+                    source: e,
+                })?;
+            cou.contact_solves += 1;
+            t.datum_state = datum.state.clone();
+            let c_ramp = lookup
+                .sample(f_max, s_m)
+                .map_err(CaseError::Map)?
+                .compliance_m_per_n;
+            let k_li = cs.table.k_li_n_per_m(s_m, cracked);
+            let mut lin = PairLin {
+                s_m,
+                cracked,
+                flex_m_per_n: 1.0 / k_li,
+                f_min_n: f_min,
+                c_ramp_m_per_n: c_ramp,
+                h0_ref_m: h0_ref,
+                // a pair without a solution is linearised at F_min (exact: the datum solve)
+                // with the stiffest slope: the passes contract for any slope c_lin with
+                // |c - c_lin| < 1/k_li + c_lin, fastest near the true (heavy-load) slope,
+                // while the light-load compliance c(F_min) would make them crawl
+                f_lin_n: f_min,
+                h0_lin_m: h0_ref,
+                c_lin_m_per_n: c_ramp,
+                mu: datum.mu,
+                h_c_m: datum.h_c_m,
+                h_up_m: if lubricated { datum.h_c_m } else { 0.0 },
+            };
+            if let Some(old) = t.lin {
+                lin.f_lin_n = old.f_lin_n;
+                lin.h0_lin_m = old.h0_lin_m;
+                lin.c_lin_m_per_n = old.c_lin_m_per_n;
+                lin.mu = old.mu;
+                lin.h_c_m = old.h_c_m;
+            }
+            t.lin = Some(lin);
+            t.fresh = false;
+        }
+        let mut passes = 0;
+        let out = loop {
+            passes += 1;
+            cmesh.restore(mem);
+            state = s0;
+            cmesh.law.slots = pairs.map(|p| {
+                p.and_then(|(tooth, _, _)| {
+                    teeth.iter().find(|t| t.tooth == tooth).and_then(|t| t.lin)
+                })
+            });
+            let out = nm.step(plant, &mut cmesh, &mut state)?;
+            let delta = cmesh.deflection_m(out.eps_d).abs();
+            // contact solutions at the new pair forces (the pairs in parallel)
+            let forces: Vec<(u32, f64)> = pairs
+                .iter()
+                .flatten()
+                .map(|&(tooth, s, cracked)| {
+                    let l = cmesh.law.slot(s, cracked).expect("set above");
+                    (tooth, l.force(delta).0)
+                })
+                .collect();
+            let results: Vec<Result<(f64, bool), CheckError>> = teeth
+                .par_iter_mut()
+                .map(|t| {
+                    let f = forces
+                        .iter()
+                        .find(|x| x.0 == t.tooth)
+                        .map(|x| x.1)
+                        .unwrap_or(0.0);
+                    let lin = t.lin.expect("set for every pair in mesh");
+                    if f < lin.f_min_n {
+                        // on the ramp: the law is exact there, no film solve
+                        t.pending = None;
+                        return Ok((0.0, false));
+                    }
+                    let sol =
+                        solver
+                            .at_force(t, f, lin.s_m, dt)
+                            .map_err(|e| CheckError::Contact {
+                                time_s: t_new,
+                                s_m: lin.s_m,
+                                force_n: f,
+                                source: e,
+                            })?;
+                    // deformation-coordination residual as a force
+                    let a_true = sol.h0_m - lin.h0_ref_m + lin.f_min_n * lin.c_ramp_m_per_n;
+                    let res = (a_true - lin.approach_m(f)).abs()
+                        / (lin.flex_m_per_n + lin.c_lin_m_per_n)
+                        / f.max(lin.f_min_n);
+
+                    let mut next = lin;
+                    if t.fresh && (f - lin.f_lin_n).abs() > 1e-9 * f {
+                        let c = (sol.h0_m - lin.h0_lin_m) / (f - lin.f_lin_n);
+                        if c.is_finite()
+                            && c > 0.02 * lin.c_lin_m_per_n
+                            && c < 50.0 * lin.c_lin_m_per_n
+                        {
+                            next.c_lin_m_per_n = c;
+                        }
+                    }
+                    next.f_lin_n = f;
+                    next.h0_lin_m = sol.h0_m;
+                    next.mu = sol.mu;
+                    next.h_c_m = sol.h_c_m;
+                    t.lin = Some(next);
+                    t.fresh = true;
+                    t.pending = Some(sol);
+                    Ok((res, true))
+                })
+                .collect();
+            let mut worst: f64 = 0.0;
+            for r in results {
+                let (res, solved) = r?;
+                if solved {
+                    cou.contact_solves += 1;
+                }
+                worst = worst.max(res);
+            }
+            if worst <= cs_settings.force_tol {
+                break out;
+            }
+            if passes >= cs_settings.max_passes {
+                return Err(CheckError::NotConverged {
+                    time_s: t_new,
+                    passes,
+                    residual: worst,
+                    tol: cs_settings.force_tol,
+                    forces: out.mesh.tooth_force_n,
+                });
+            }
+        };
+        cou.passes += passes as u64;
+        // commit the converged step's film states as the previous time level
+        for t in teeth.iter_mut() {
+            match t.pending.take() {
+                Some(sol) => t.prev = sol.state,
+                None => t.prev = None,
+            }
+        }
+        record_step(&mut cou.record, &state, &out);
+        progress(step as u64 + 1, window as u64);
+    }
+    cou.wall_s = t0.elapsed().as_secs_f64();
+    Ok(CheckOutcome {
+        surrogate: sur,
+        coupled: cou,
+        settings,
+        warmup_steps: warmup,
+        k_mean_n_per_m: cs.k_mean_n_per_m,
+    })
+}
+
+/// How far the surrogate window is from the coupled one.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CheckDiff {
+    /// |RMS_s - RMS_c| / RMS_c of the DTE (eq. 3, about its mean).
+    pub dte_rms_rel: f64,
+    /// |K_s - K_c| / K_c of the DTE (eq. 4).
+    pub dte_kurtosis_rel: f64,
+    /// Relative difference of the DTE peak-to-peak.
+    pub dte_peak_to_peak_rel: f64,
+    /// Largest pointwise |DTE_s - DTE_c| over the coupled peak-to-peak.
+    pub dte_max_abs_over_p2p: f64,
+    /// |mean_s - mean_c| of the DTE over the coupled peak-to-peak.
+    pub dte_mean_over_p2p: f64,
+    /// Largest pointwise relative difference of the central film of the pairs in contact.
+    pub h_c_max_rel: f64,
+    /// Largest pointwise |mu_s - mu_c| over the window's largest coupled |mu| (mu passes
+    /// through zero at the pitch point, where a pointwise ratio means nothing).
+    pub mu_max_rel: f64,
+    /// Largest pointwise |F_s - F_c| of the tooth forces over the largest coupled one.
+    pub tooth_force_max_rel: f64,
+}
+
+impl CheckDiff {
+    /// Compare two records of the same window (same steps).
+    pub fn of(sur: &Record, cou: &Record) -> Self {
+        use crate::analysis::indicators::Indicators;
+        let (is, ic) = (Indicators::of(&sur.dte), Indicators::of(&cou.dte));
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        let n = sur.dte.len().min(cou.dte.len());
+        let mut dte_max: f64 = 0.0;
+        let (mut hc, mut dmu, mut mu_c, mut df, mut f_c): (f64, f64, f64, f64, f64) =
+            (0.0, 0.0, 0.0, 0.0, 0.0);
+        for i in 0..n {
+            dte_max = dte_max.max((sur.dte[i] - cou.dte[i]).abs());
+            for j in 0..2 {
+                let (hs, hcc) = (sur.h_c[i][j], cou.h_c[i][j]);
+                if hs > 0.0 && hcc > 0.0 {
+                    hc = hc.max(rel(hs, hcc));
+                }
+                dmu = dmu.max((sur.mu[i][j] - cou.mu[i][j]).abs());
+                mu_c = mu_c.max(cou.mu[i][j].abs());
+                df = df.max((sur.tooth_force[i][j] - cou.tooth_force[i][j]).abs());
+                f_c = f_c.max(cou.tooth_force[i][j].abs());
+            }
+        }
+        Self {
+            dte_rms_rel: rel(is.rms, ic.rms),
+            dte_kurtosis_rel: rel(is.kurtosis, ic.kurtosis),
+            dte_peak_to_peak_rel: rel(is.peak_to_peak, ic.peak_to_peak),
+            dte_max_abs_over_p2p: dte_max / ic.peak_to_peak,
+            dte_mean_over_p2p: (is.mean - ic.mean).abs() / ic.peak_to_peak,
+            h_c_max_rel: hc,
+            mu_max_rel: if mu_c > 0.0 { dmu / mu_c } else { 0.0 },
+            tooth_force_max_rel: if f_c > 0.0 { df / f_c } else { 0.0 },
+        }
+    }
+}

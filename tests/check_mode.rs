@@ -1,0 +1,104 @@
+//! Check mode (surrogate against the fully coupled model) on the tiny configuration.
+//!
+//! The coupled run is the reference: it solves the contact of every pair in every step. The
+//! surrogate differs from it by the map's resolution (interpolation in load and position,
+//! including the position blending of the pair law) and, lubricated, by replacing the
+//! transient squeeze film with the quasi-static squeeze damper. So: (1) refining the map
+//! must bring the surrogate closer to the coupled run; (2) the coupled run's own iteration
+//! must converge (a tighter tolerance changes nothing visible); (3) the coupled run, slower
+//! per step by orders of magnitude, is what the surrogate saves.
+
+use tribogear::config::{Config, ContactModel};
+use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings};
+use tribogear::maps::store::ContactMap;
+
+fn tiny(model: ContactModel, position_points: usize) -> Config {
+    let mut cfg = Config::from_toml_str(include_str!("../configs/tiny.toml"), "tiny.toml").unwrap();
+    cfg.simulation.model = model;
+    cfg.maps.position_points = position_points;
+    cfg.maps.load_points = 9;
+    cfg.validate().unwrap();
+    cfg
+}
+
+fn settings(cycles: f64, tol: f64) -> CheckSettings {
+    CheckSettings {
+        cycles,
+        lead_cycles: 0.5,
+        force_tol: tol,
+        ..CheckSettings::default()
+    }
+}
+
+#[test]
+fn dry_surrogate_converges_to_the_coupled_run_as_the_map_is_refined() {
+    // dry contact has no history: the only difference is the map's resolution
+    let mut diffs = Vec::new();
+    for points in [5, 17] {
+        let cfg = tiny(ContactModel::Ddc, points);
+        let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+        let out = check(&cfg, &map, &settings(1.5, 1e-6), |_, _| {}).unwrap();
+        let d = CheckDiff::of(&out.surrogate.record, &out.coupled.record);
+        assert_eq!(out.surrogate.record.t, out.coupled.record.t, "same window");
+        diffs.push(d);
+    }
+    eprintln!("{diffs:#?}");
+    let (coarse, fine) = (diffs[0], diffs[1]);
+    assert!(
+        fine.dte_max_abs_over_p2p < 0.5 * coarse.dte_max_abs_over_p2p,
+        "refining the map 5 -> 17 positions must at least halve the DTE gap: {coarse:?} {fine:?}"
+    );
+    assert!(fine.dte_rms_rel < 0.01, "{fine:?}");
+    assert!(fine.tooth_force_max_rel < 0.02, "{fine:?}");
+}
+
+#[test]
+fn lubricated_coupled_run_converges_and_is_what_the_surrogate_saves() {
+    let cfg = tiny(ContactModel::Tdc, 9);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let loose = check(&cfg, &map, &settings(1.0, 1e-4), |_, _| {}).unwrap();
+    let tight = check(&cfg, &map, &settings(1.0, 1e-7), |_, _| {}).unwrap();
+    let (a, b) = (&loose.coupled.record, &tight.coupled.record);
+    let p2p = tribogear::analysis::indicators::Indicators::of(&b.dte).peak_to_peak;
+    let worst = a
+        .dte
+        .iter()
+        .zip(&b.dte)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    // a pass tolerance of 1e-4 of the pair force moves the DTE by about that fraction of the
+    // contact deflection at most
+    assert!(
+        worst < 1e-4 * p2p,
+        "tolerance 1e-4 vs 1e-7: {worst:e} m of p2p {p2p:e} m"
+    );
+    assert!(
+        tight.coupled.passes >= loose.coupled.passes,
+        "tighter tolerance needs at least as many passes"
+    );
+    // the coupled run solves at least one contact per pair and step; films are physical
+    let steps = b.t.len() as u64;
+    assert!(tight.coupled.contact_solves >= steps);
+    for (h, f) in b.h_c.iter().zip(&b.tooth_force) {
+        for j in 0..2 {
+            if f[j] > 0.0 {
+                assert!(h[j] > 1e-8 && h[j] < 1e-5, "h_c {h:?} at F {f:?}");
+            }
+        }
+    }
+    let per_step = |r: &tribogear::dynamics::coupled::WindowRun| r.wall_s / r.record.t.len() as f64;
+    let speedup = per_step(&tight.coupled) / per_step(&tight.surrogate);
+    assert!(speedup > 1000.0, "speedup {speedup}");
+    // lubricated surrogate near the coupled run even on this coarse map
+    let d = CheckDiff::of(&tight.surrogate.record, b);
+    eprintln!("{d:#?}");
+    assert!(d.dte_rms_rel < 0.1 && d.dte_peak_to_peak_rel < 0.1, "{d:?}");
+}
+
+#[test]
+fn check_refuses_models_without_a_coupled_counterpart() {
+    let cfg = tiny(ContactModel::Hertz, 5);
+    let map = ContactMap::build_in_memory(&tiny(ContactModel::Tdc, 5), Some(&[])).unwrap();
+    let err = check(&cfg, &map, &settings(1.0, 1e-5), |_, _| {}).unwrap_err();
+    assert!(err.to_string().contains("tdc and ddc"), "{err}");
+}
