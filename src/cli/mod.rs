@@ -5,6 +5,7 @@ mod check;
 mod ehl;
 pub mod maps;
 mod modes;
+mod plot;
 mod simulate;
 mod spectrum;
 mod stiffness;
@@ -42,6 +43,9 @@ enum Command {
     Sweep(sweep::Args),
     /// Amplitude spectrum of a simulated signal with labelled peaks (figures 7-8).
     Spectrum(spectrum::Args),
+    /// PNG/SVG figures: time series, spectra, mesh stiffness, film, indicators, overlays.
+    #[command(subcommand)]
+    Plot(plot::Command),
 }
 
 /// Parse the command line and run.
@@ -56,6 +60,7 @@ pub fn run() -> Result<()> {
         Command::Modes(a) => modes::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Spectrum(a) => spectrum::run(a),
+        Command::Plot(c) => plot::run(c),
     }
 }
 

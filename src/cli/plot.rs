@@ -1,0 +1,293 @@
+//! `tribogear plot <kind>`: PNG and SVG figures (paper figures 4b-9 and check-mode
+//! overlays). The output format follows `--out`: `.png`, `.svg`, or no extension for both.
+//! The drawing is in the library (`tribogear::plot`); this only reads inputs.
+
+use super::load_config;
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use tribogear::io::h5::H5Reader;
+use tribogear::maps::ContactMap;
+use tribogear::plot::{self, figures, SimRecord};
+
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Time series of simulate outputs over each other (figure 6).
+    Timeseries(TimeseriesArgs),
+    /// Amplitude spectrum of a simulate output with the mesh harmonics marked (figures 7-8).
+    Spectrum(SpectrumArgs),
+    /// Mesh stiffness over mesh cycles for several crack severities (figure 4b).
+    Stiffness(StiffnessArgs),
+    /// Film thickness, friction and load of the cracked tooth pair along the path of contact
+    /// for several crack severities (figure 5), from a contact map or from simulate outputs.
+    Film(FilmArgs),
+    /// RMS and kurtosis of dte, z_p, x_p against crack severity from a sweep table (figure 9).
+    Indicators(IndicatorsArgs),
+    /// Surrogate vs coupled run: a check-mode file (groups surrogate/, coupled/) or two
+    /// simulate outputs, with their difference.
+    Overlay(OverlayArgs),
+}
+
+/// Options every kind shares.
+#[derive(Debug, clap::Args)]
+pub struct OutArgs {
+    /// Output: F.png, F.svg, or F without extension for both.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Figure title (default: generated from the data).
+    #[arg(long)]
+    title: Option<String>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct TimeseriesArgs {
+    /// Outputs of `tribogear simulate --out` (one curve each).
+    #[arg(required = true, num_args = 1..)]
+    files: Vec<PathBuf>,
+    /// Signal: dte, z_p, x_p, z_g, x_g, theta_p, theta_g, mesh_force, tooth_force, mu, h_c, s.
+    #[arg(long, default_value = "dte")]
+    signal: String,
+    /// Plot only the first N pinion revolutions of each record.
+    #[arg(long, value_name = "N")]
+    revolutions: Option<f64>,
+    /// Legend labels, comma separated (default: model and crack of each file).
+    #[arg(long, value_delimiter = ',')]
+    labels: Vec<String>,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SpectrumArgs {
+    /// Output of `tribogear simulate --out`.
+    file: PathBuf,
+    /// Signal (scalar): dte, z_p, x_p, z_g, x_g, mesh_force, ...
+    #[arg(long, default_value = "dte")]
+    signal: String,
+    /// Lowest frequency shown (Hz).
+    #[arg(long, value_name = "HZ", default_value_t = 0.0)]
+    fmin: f64,
+    /// Highest frequency shown (Hz; default 6 mesh frequencies).
+    #[arg(long, value_name = "HZ")]
+    fmax: Option<f64>,
+    /// Logarithmic amplitude axis.
+    #[arg(long)]
+    log: bool,
+    /// Also mark the natural frequencies of the linearised model (modes that deflect the mesh).
+    #[arg(long)]
+    modes: bool,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct StiffnessArgs {
+    #[command(flatten)]
+    config: super::ConfigArg,
+    /// Crack severities, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "0,0.35,0.7")]
+    cracks: Vec<f64>,
+    /// Mesh cycles shown, from one cycle before the cracked tooth enters; Z_p or more shows
+    /// the whole revolution.
+    #[arg(long, value_name = "N", default_value_t = 4.0)]
+    cycles: f64,
+    /// Samples per mesh period (default: the config's stiffness.samples_per_mesh).
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct FilmArgs {
+    /// Contact map: film and friction along the path under static load sharing.
+    #[arg(long, value_name = "MAP.h5", conflicts_with = "runs")]
+    maps: Option<PathBuf>,
+    /// Instead of a map: simulate outputs (one per crack severity); the cracked tooth's first
+    /// complete pass in each.
+    #[arg(long, value_name = "FILE.h5", num_args = 1..)]
+    runs: Vec<PathBuf>,
+    /// Configuration (with --maps; default: the one the map was built with).
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Crack severities (with --maps), comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "0,0.35,0.7")]
+    cracks: Vec<f64>,
+    /// Mesh force as a fraction of the nominal T_p / r_bp (with --maps).
+    #[arg(long, value_name = "X", default_value_t = 1.0)]
+    load_fraction: f64,
+    /// Legend labels for --runs, comma separated (default: crack of each file).
+    #[arg(long, value_delimiter = ',')]
+    labels: Vec<String>,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct IndicatorsArgs {
+    /// Table written by `tribogear sweep --out`.
+    file: PathBuf,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct OverlayArgs {
+    /// A check-mode output (groups surrogate/ and coupled/), or two simulate outputs.
+    #[arg(required = true, num_args = 1..=2)]
+    files: Vec<PathBuf>,
+    /// Signal: dte, z_p, x_p, mesh_force, tooth_force, mu, h_c, ...
+    #[arg(long, default_value = "dte")]
+    signal: String,
+    /// Labels of the two runs (default: surrogate,coupled).
+    #[arg(long, value_delimiter = ',')]
+    labels: Vec<String>,
+    /// Plot only the first N pinion revolutions.
+    #[arg(long, value_name = "N")]
+    revolutions: Option<f64>,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+pub fn run(c: Command) -> Result<()> {
+    let (fig, out) = match c {
+        Command::Timeseries(a) => {
+            let recs = a
+                .files
+                .iter()
+                .map(|f| read_record(f, ""))
+                .collect::<Result<Vec<_>>>()?;
+            (
+                figures::timeseries(
+                    &recs,
+                    &a.labels,
+                    &a.signal,
+                    a.revolutions,
+                    a.out.title.as_deref(),
+                )?,
+                a.out.out,
+            )
+        }
+        Command::Spectrum(a) => {
+            let rec = read_record(&a.file, "")?;
+            let mut opts = figures::SpectrumOptions {
+                fmin_hz: a.fmin,
+                fmax_hz: a.fmax,
+                log: a.log,
+                title: a.out.title.clone(),
+                ..Default::default()
+            };
+            if a.modes {
+                let cfg = rec
+                    .config
+                    .as_ref()
+                    .context("--modes: the file stores no configuration")?;
+                let modes = tribogear::analysis::modes::natural_modes_from_config(cfg)?;
+                opts.natural_hz = modes
+                    .modes
+                    .iter()
+                    .filter(|m| !m.rigid_body && m.mesh_energy_fraction > 0.01)
+                    .map(|m| m.frequency_hz)
+                    .collect();
+            }
+            (figures::spectrum(&rec, &a.signal, &opts)?, a.out.out)
+        }
+        Command::Stiffness(a) => {
+            let cfg = load_config(a.config.config.as_deref())?;
+            let samples = a.samples.unwrap_or(cfg.stiffness.samples_per_mesh);
+            (
+                figures::mesh_stiffness(
+                    &cfg,
+                    &a.cracks,
+                    Some(a.cycles),
+                    samples,
+                    a.out.title.as_deref(),
+                )?,
+                a.out.out,
+            )
+        }
+        Command::Film(a) => {
+            let fig = if let Some(mp) = &a.maps {
+                let map = ContactMap::read(mp)
+                    .with_context(|| format!("reading the contact map {}", mp.display()))?;
+                let cfg = match &a.config {
+                    Some(p) => load_config(Some(p))?,
+                    None => tribogear::config::Config::from_toml_str(
+                        &map.provenance.config_toml,
+                        &mp.display().to_string(),
+                    )
+                    .context("the configuration stored in the map")?,
+                };
+                map.check_physics(&cfg, &mp.display().to_string())?;
+                figures::film_from_map(
+                    &cfg,
+                    &map,
+                    &a.cracks,
+                    a.load_fraction,
+                    a.out.title.as_deref(),
+                )?
+            } else if !a.runs.is_empty() {
+                let recs = a
+                    .runs
+                    .iter()
+                    .map(|f| read_record(f, ""))
+                    .collect::<Result<Vec<_>>>()?;
+                figures::film_from_runs(&recs, &a.labels, a.out.title.as_deref())?
+            } else {
+                bail!("give --maps MAP.h5 or --runs FILE.h5...");
+            };
+            (fig, a.out.out)
+        }
+        Command::Indicators(a) => {
+            let text = std::fs::read_to_string(&a.file)
+                .with_context(|| format!("cannot read {}", a.file.display()))?;
+            let rows = plot::read_sweep_csv(&text)
+                .with_context(|| format!("reading {}", a.file.display()))?;
+            (
+                figures::indicators(&rows, a.out.title.as_deref())?,
+                a.out.out,
+            )
+        }
+        Command::Overlay(a) => {
+            let (ra, rb) = if a.files.len() == 1 {
+                let r = H5Reader::open(&a.files[0])?;
+                let groups = r.group_names();
+                for g in ["surrogate", "coupled"] {
+                    if !groups.iter().any(|n| n == g) {
+                        bail!(
+                            "{} has no group `{g}/` (a check-mode output has surrogate/ and \
+                             coupled/; or give two simulate outputs)",
+                            a.files[0].display()
+                        );
+                    }
+                }
+                (
+                    SimRecord::from_reader(&r, "surrogate")?,
+                    SimRecord::from_reader(&r, "coupled")?,
+                )
+            } else {
+                (read_record(&a.files[0], "")?, read_record(&a.files[1], "")?)
+            };
+            let la = a.labels.first().map_or("surrogate", String::as_str);
+            let lb = a.labels.get(1).map_or("coupled", String::as_str);
+            (
+                figures::overlay(
+                    &ra,
+                    &rb,
+                    [la, lb],
+                    &a.signal,
+                    a.revolutions,
+                    a.out.title.as_deref(),
+                )?,
+                a.out.out,
+            )
+        }
+    };
+    for p in plot::figure(&fig, &out)? {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn read_record(path: &Path, group: &str) -> Result<SimRecord> {
+    SimRecord::read(path, group).with_context(|| format!("reading {}", path.display()))
+}

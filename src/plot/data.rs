@@ -1,0 +1,280 @@
+//! Inputs of the figures: simulation records (a `simulate` output, or one group of a
+//! check-mode file) and the condition-indicator table of `sweep`.
+
+use super::PlotError;
+use crate::config::Config;
+use crate::io::h5::H5Reader;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One stored signal: row-major values, shape and SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    /// Values (SI), row-major.
+    pub data: Vec<f64>,
+    /// Shape: `[n]` or `[n, 2]` (per tooth-pair slot).
+    pub shape: Vec<usize>,
+    /// Units attribute ("m", "N", "s", "rad", "1").
+    pub units: String,
+}
+
+impl Signal {
+    /// Columns of the signal (1 for `[n]`, k for `[n, k]`).
+    pub fn columns(&self) -> usize {
+        self.shape.get(1).copied().unwrap_or(1).max(1)
+    }
+
+    /// Column `c` (all rows).
+    pub fn column(&self, c: usize) -> Vec<f64> {
+        let k = self.columns();
+        self.data.iter().skip(c).step_by(k).copied().collect()
+    }
+}
+
+/// A recorded simulation window, read whole.
+#[derive(Debug, Clone)]
+pub struct SimRecord {
+    /// Where it came from, e.g. `run.h5` or `check.h5:coupled`.
+    pub source: String,
+    /// Contact model attribute ("tdc", ...), "" if absent.
+    pub model: String,
+    /// Crack severity attribute (NaN if absent).
+    pub crack: f64,
+    /// Pinion speed (rpm).
+    pub speed_rpm: f64,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// The configuration the run used (from its `config_toml` attribute), if stored.
+    pub config: Option<Config>,
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Every f64 dataset of the group except `t`, by name.
+    pub signals: BTreeMap<String, Signal>,
+}
+
+impl SimRecord {
+    /// Read the simulate-style datasets under `group` (`""` = the root) of `path`.
+    /// Attributes are taken from the group, else from the root.
+    pub fn read(path: &Path, group: &str) -> Result<Self, PlotError> {
+        let r = H5Reader::open(path)?;
+        Self::from_reader(&r, group)
+    }
+
+    /// As [`SimRecord::read`], from an open file.
+    pub fn from_reader(r: &H5Reader, group: &str) -> Result<Self, PlotError> {
+        let g = group.trim_matches('/');
+        let prefix = if g.is_empty() {
+            String::new()
+        } else {
+            format!("{g}/")
+        };
+        let source = if g.is_empty() {
+            r.path().display().to_string()
+        } else {
+            format!("{}:{g}", r.path().display())
+        };
+        let t_name = format!("{prefix}t");
+        if !r.has(&t_name) {
+            return Err(PlotError::Data(format!(
+                "{source}: no dataset `t` (not a simulation record)"
+            )));
+        }
+        let (t, _) = r.dataset_f64(&t_name)?;
+        let mut signals = BTreeMap::new();
+        for name in r.dataset_names() {
+            let Some(short) = name.strip_prefix(&prefix) else {
+                continue;
+            };
+            if short.contains('/') || short == "t" {
+                continue;
+            }
+            let Ok((data, shape)) = r.dataset_f64(&name) else {
+                continue; // flags and counters
+            };
+            if shape.first() != Some(&t.len()) {
+                continue;
+            }
+            let units = r.units(&name).unwrap_or_default();
+            signals.insert(short.to_string(), Signal { data, shape, units });
+        }
+        let obj = if g.is_empty() { "/" } else { g };
+        let attr_f = |name: &str| r.attr_f64(obj, name).or_else(|_| r.attr_f64("/", name));
+        let attr_s = |name: &str| r.attr_str(obj, name).or_else(|_| r.attr_str("/", name));
+        let config = attr_s("config_toml")
+            .ok()
+            .and_then(|s| Config::from_toml_str(&s, &source).ok());
+        let dt_s = attr_f("dt_s").ok().unwrap_or_else(|| {
+            if t.len() > 1 {
+                (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64
+            } else {
+                f64::NAN
+            }
+        });
+        let speed_rpm = attr_f("speed_rpm")
+            .ok()
+            .or_else(|| config.as_ref().map(|c| c.operating.pinion_speed_rpm))
+            .unwrap_or(f64::NAN);
+        Ok(Self {
+            source,
+            model: attr_s("model").unwrap_or_default(),
+            crack: attr_f("crack").unwrap_or(f64::NAN),
+            speed_rpm,
+            dt_s,
+            config,
+            t,
+            signals,
+        })
+    }
+
+    /// The signal `name`, or an error listing the available ones.
+    pub fn signal(&self, name: &str) -> Result<&Signal, PlotError> {
+        self.signals.get(name).ok_or_else(|| {
+            PlotError::Data(format!(
+                "{}: no signal `{name}` (available: {})",
+                self.source,
+                self.signals.keys().cloned().collect::<Vec<_>>().join(", ")
+            ))
+        })
+    }
+
+    /// Pinion teeth (from the stored configuration; the paper's 42 if none is stored).
+    pub fn teeth_pinion(&self) -> u32 {
+        self.config
+            .as_ref()
+            .map(|c| c.gear.teeth_pinion)
+            .unwrap_or_else(|| Config::paper().gear.teeth_pinion)
+    }
+
+    /// Pinion rotation frequency (Hz).
+    pub fn f_pinion_hz(&self) -> f64 {
+        self.speed_rpm / 60.0
+    }
+
+    /// Samples per pinion revolution (0 if the speed or step is unknown).
+    pub fn samples_per_revolution(&self) -> usize {
+        let n = 1.0 / (self.f_pinion_hz() * self.dt_s);
+        if n.is_finite() && n > 0.0 {
+            n.round() as usize
+        } else {
+            0
+        }
+    }
+
+    /// Default legend text: "TDC, crack 70 %" from the attributes, else the source.
+    pub fn default_label(&self) -> String {
+        match (self.model.is_empty(), self.crack.is_finite()) {
+            (false, true) => format!(
+                "{}, crack {:.0} %",
+                self.model.to_uppercase(),
+                100.0 * self.crack
+            ),
+            (false, false) => self.model.to_uppercase(),
+            (true, true) => format!("crack {:.0} %", 100.0 * self.crack),
+            (true, false) => self.source.clone(),
+        }
+    }
+}
+
+/// One row of the `sweep` table (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IndicatorRow {
+    /// Contact model.
+    pub model: String,
+    /// Crack severity (fraction).
+    pub crack: f64,
+    /// Pinion speed (rpm).
+    pub speed_rpm: f64,
+    /// DTE RMS (m).
+    pub dte_rms_m: f64,
+    /// DTE kurtosis.
+    pub dte_kurtosis: f64,
+    /// z_p RMS (m).
+    pub z_p_rms_m: f64,
+    /// z_p kurtosis.
+    pub z_p_kurtosis: f64,
+    /// x_p RMS (m).
+    pub x_p_rms_m: f64,
+    /// x_p kurtosis.
+    pub x_p_kurtosis: f64,
+}
+
+/// Parse the CSV written by `tribogear sweep --out` (columns found by name; `#` lines and
+/// blank lines ignored).
+pub fn read_sweep_csv(text: &str) -> Result<Vec<IndicatorRow>, PlotError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| PlotError::Data("sweep table: empty".into()))?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |names: &[&str]| -> Result<usize, PlotError> {
+        names
+            .iter()
+            .find_map(|n| cols.iter().position(|c| c == n))
+            .ok_or_else(|| {
+                PlotError::Data(format!(
+                    "sweep table: no column {} (header: {header})",
+                    names[0]
+                ))
+            })
+    };
+    let idx = [
+        find(&["model"])?,
+        find(&["crack"])?,
+        find(&["speed_rpm"])?,
+        find(&["dte_rms_m", "dte_rms"])?,
+        find(&["dte_kurtosis"])?,
+        find(&["z_p_rms_m", "z_p_rms"])?,
+        find(&["z_p_kurtosis"])?,
+        find(&["x_p_rms_m", "x_p_rms"])?,
+        find(&["x_p_kurtosis"])?,
+    ];
+    let mut rows = Vec::new();
+    for (i, line) in lines {
+        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+        let num = |k: usize| -> Result<f64, PlotError> {
+            let c = idx[k];
+            f.get(c).and_then(|v| v.parse::<f64>().ok()).ok_or_else(|| {
+                PlotError::Data(format!(
+                    "sweep table line {}: field `{}` is not a number",
+                    i + 1,
+                    cols[c]
+                ))
+            })
+        };
+        rows.push(IndicatorRow {
+            model: f.get(idx[0]).unwrap_or(&"").to_string(),
+            crack: num(1)?,
+            speed_rpm: num(2)?,
+            dte_rms_m: num(3)?,
+            dte_kurtosis: num(4)?,
+            z_p_rms_m: num(5)?,
+            z_p_kurtosis: num(6)?,
+            x_p_rms_m: num(7)?,
+            x_p_kurtosis: num(8)?,
+        });
+    }
+    if rows.is_empty() {
+        return Err(PlotError::Data("sweep table: no rows".into()));
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sweep_csv_by_column_name() {
+        let text = "case,model,crack,speed_rpm,dte_rms_m,dte_kurtosis,dte_peak_to_peak_m,z_p_rms_m,z_p_kurtosis,x_p_rms_m,x_p_kurtosis\n\
+                    0,ddc,0,2400,1e-6,3,4e-6,2e-7,3.1,3e-8,2.9\n";
+        let r = read_sweep_csv(text).unwrap();
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].model, "ddc");
+        assert_eq!(r[0].z_p_rms_m, 2e-7);
+        assert_eq!(r[0].x_p_kurtosis, 2.9);
+        assert!(read_sweep_csv("model,crack\nddc,0\n").is_err());
+    }
+}

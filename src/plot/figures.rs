@@ -1,0 +1,774 @@
+//! The paper's figures built from the project's data: each function returns a [`Figure`]
+//! (draw it with [`super::figure`]) and, where the numbers are of interest on their own,
+//! a `*_curves` companion returns them as plain data.
+
+use super::data::{IndicatorRow, SimRecord};
+use super::{Figure, LineChart, Marker, PlotError, Series, SeriesStyle};
+use crate::analysis::spectrum::amplitude_spectrum;
+use crate::config::Config;
+use crate::dynamics::laws::{MapLaw, StiffnessTable};
+use crate::dynamics::PairLaw;
+use crate::geometry::{rpm_to_rad_s, GearPair};
+use crate::maps::{ContactMap, MapLookup};
+use crate::stiffness::mesh::MeshStiffness;
+
+/// Display factor and unit of a stored quantity: metres as µm (mesh position `s` as mm),
+/// newtons as kN, seconds as ms; others unchanged.
+pub fn display_units(name: &str, si_units: &str) -> (f64, String) {
+    match si_units {
+        "m" if name == "s" || name.ends_with("/s") => (1e3, "mm".into()),
+        "m" => (1e6, "µm".into()),
+        "N" => (1e-3, "kN".into()),
+        "s" => (1e3, "ms".into()),
+        "1" | "" => (1.0, String::new()),
+        u => (1.0, u.to_string()),
+    }
+}
+
+/// Human name of a stored signal.
+pub fn signal_name(name: &str) -> String {
+    match name {
+        "dte" => "DTE".into(),
+        "z_p" => "pinion z_p (LOA)".into(),
+        "x_p" => "pinion x_p (OLOA)".into(),
+        "z_g" => "gear z_g (LOA)".into(),
+        "x_g" => "gear x_g (OLOA)".into(),
+        "theta_p" => "pinion angle θ_p".into(),
+        "theta_g" => "gear angle θ_g".into(),
+        "mesh_force" => "mesh force".into(),
+        "tooth_force" => "tooth force".into(),
+        "mu" => "friction coefficient µ".into(),
+        "h_c" => "central film h_c".into(),
+        "s" => "mesh position s".into(),
+        other => other.to_string(),
+    }
+}
+
+/// Axis label "name (unit)" (no parentheses when dimensionless).
+fn axis(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} ({unit})")
+    }
+}
+
+/// The first `revolutions` pinion revolutions of the record (all of it if `None`).
+fn window(rec: &SimRecord, revolutions: Option<f64>) -> usize {
+    let n = rec.t.len();
+    match revolutions {
+        Some(r) if rec.samples_per_revolution() > 0 => {
+            ((r * rec.samples_per_revolution() as f64).round() as usize).clamp(1, n)
+        }
+        _ => n,
+    }
+}
+
+/// Time series of `signal` for one or more records over each other (figure 6): time in ms
+/// from the start of the record, `revolutions` first revolutions (all if `None`).
+/// `labels[i]` names record i (its model and crack if missing or empty). Signals stored per
+/// tooth-pair slot (`[n, 2]`, e.g. h_c) give one curve per slot.
+pub fn timeseries(
+    records: &[SimRecord],
+    labels: &[String],
+    signal: &str,
+    revolutions: Option<f64>,
+    title: Option<&str>,
+) -> Result<Figure, PlotError> {
+    if records.is_empty() {
+        return Err(PlotError::Data("no records to plot".into()));
+    }
+    let mut series = Vec::new();
+    let mut unit = String::new();
+    for (i, rec) in records.iter().enumerate() {
+        let sig = rec.signal(signal)?;
+        let (f, u) = display_units(signal, &sig.units);
+        unit = u;
+        let n = window(rec, revolutions);
+        let t0 = rec.t[0];
+        let t: Vec<f64> = rec.t[..n].iter().map(|v| (v - t0) * 1e3).collect();
+        let label = labels
+            .get(i)
+            .filter(|l| !l.is_empty())
+            .cloned()
+            .unwrap_or_else(|| rec.default_label());
+        for c in 0..sig.columns() {
+            let y: Vec<f64> = sig.column(c)[..n].iter().map(|v| v * f).collect();
+            let l = if sig.columns() > 1 {
+                format!("{label}, pair slot {}", c + 1)
+            } else {
+                label.clone()
+            };
+            let l = if records.len() == 1 && sig.columns() == 1 {
+                String::new()
+            } else {
+                l
+            };
+            series.push(Series::line(l, t.clone(), y));
+        }
+    }
+    let name = signal_name(signal);
+    let title = title.map(str::to_string).unwrap_or_else(|| {
+        if records.len() == 1 {
+            format!("{name}: {}", records[0].default_label())
+        } else {
+            format!("{name} in the time domain")
+        }
+    });
+    let chart = LineChart {
+        title: String::new(),
+        x_label: "time (ms)".into(),
+        y_label: axis(&name, &unit),
+        series,
+        ..Default::default()
+    };
+    Ok(Figure::grid(title, vec![chart], 1))
+}
+
+/// Options of [`spectrum`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectrumOptions {
+    /// Lowest frequency shown (Hz).
+    pub fmin_hz: f64,
+    /// Highest frequency shown (Hz); `None` = 6 mesh frequencies (or Nyquist).
+    pub fmax_hz: Option<f64>,
+    /// Logarithmic amplitude axis.
+    pub log: bool,
+    /// Natural frequencies marked (Hz), e.g. from `analysis::modes`.
+    pub natural_hz: Vec<f64>,
+    /// Figure title (default: signal and record).
+    pub title: Option<String>,
+}
+
+impl Default for SpectrumOptions {
+    fn default() -> Self {
+        Self {
+            fmin_hz: 0.0,
+            fmax_hz: None,
+            log: false,
+            natural_hz: Vec::new(),
+            title: None,
+        }
+    }
+}
+
+/// Amplitude spectrum data of a record's signal over its last whole pinion revolutions
+/// (Hann window, [`amplitude_spectrum`]): (frequencies Hz, amplitudes in SI units,
+/// revolutions used).
+pub fn spectrum_data(
+    rec: &SimRecord,
+    signal: &str,
+) -> Result<(Vec<f64>, Vec<f64>, usize), PlotError> {
+    let sig = rec.signal(signal)?;
+    if sig.columns() != 1 {
+        return Err(PlotError::Data(format!(
+            "signal `{signal}` has {} columns; the spectrum needs a scalar signal",
+            sig.columns()
+        )));
+    }
+    let per_rev = rec.samples_per_revolution();
+    if per_rev == 0 {
+        return Err(PlotError::Data(format!(
+            "{}: unknown speed or time step",
+            rec.source
+        )));
+    }
+    let x = &sig.data;
+    let revs = x.len() / per_rev;
+    if revs == 0 {
+        return Err(PlotError::Data(format!(
+            "{}: the record holds less than one pinion revolution",
+            rec.source
+        )));
+    }
+    let s = amplitude_spectrum(&x[x.len() - revs * per_rev..], 1.0 / rec.dt_s);
+    Ok((s.freq_hz, s.amplitude, revs))
+}
+
+/// Amplitude spectrum of `signal` (figures 7-8) with the mesh harmonics k f_m (and any
+/// natural frequencies of `opts`) marked.
+pub fn spectrum(
+    rec: &SimRecord,
+    signal: &str,
+    opts: &SpectrumOptions,
+) -> Result<Figure, PlotError> {
+    let (freq, amp, revs) = spectrum_data(rec, signal)?;
+    let (f, unit) = display_units(signal, &rec.signal(signal)?.units);
+    let f_mesh = rec.f_pinion_hz() * rec.teeth_pinion() as f64;
+    let nyquist = 0.5 / rec.dt_s;
+    let fmax = opts.fmax_hz.unwrap_or(6.0 * f_mesh).min(nyquist);
+    let fmin = opts.fmin_hz.max(0.0);
+    if fmax <= fmin {
+        return Err(PlotError::Data(format!(
+            "empty frequency range [{fmin}, {fmax}] Hz"
+        )));
+    }
+    let (mut x, mut y): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    for (fr, a) in freq.iter().zip(&amp) {
+        if *fr >= fmin && *fr <= fmax && *fr > 0.0 {
+            x.push(*fr);
+            y.push(a * f);
+        }
+    }
+    let mut markers: Vec<Marker> = (1..)
+        .map(|k| k as f64 * f_mesh)
+        .take_while(|&v| v <= fmax)
+        .filter(|&v| v >= fmin)
+        .map(|v| Marker {
+            x: v,
+            label: format!("{:.0}fm", v / f_mesh),
+        })
+        .collect();
+    markers.extend(
+        opts.natural_hz
+            .iter()
+            .filter(|&&v| v >= fmin && v <= fmax)
+            .map(|&v| Marker {
+                x: v,
+                label: format!("mode {v:.0} Hz"),
+            }),
+    );
+    let ymax = y.iter().cloned().fold(0.0, f64::max).max(1e-30);
+    let name = signal_name(signal);
+    let title = opts.title.clone().unwrap_or_else(|| {
+        format!(
+            "Spectrum of {name}: {} ({revs} rev., f_m = {f_mesh:.0} Hz)",
+            rec.default_label()
+        )
+    });
+    let chart = LineChart {
+        title: String::new(),
+        x_label: "frequency (Hz)".into(),
+        y_label: axis(&format!("{name} amplitude"), &unit),
+        series: vec![Series::line("", x, y)],
+        markers,
+        log_y: opts.log,
+        x_range: Some((fmin, fmax)),
+        // amplitudes from zero on a linear axis, room for the marker labels on top
+        y_range: (!opts.log).then_some((0.0, 1.15 * ymax)),
+    };
+    Ok(Figure::grid(title, vec![chart], 1))
+}
+
+/// Mesh stiffness of one crack severity against mesh cycles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffnessCurve {
+    /// Crack severity.
+    pub crack: f64,
+    /// Mesh cycles (pinion angle over the angular pitch).
+    pub cycles: Vec<f64>,
+    /// Total mesh stiffness (N/m).
+    pub k_n_per_m: Vec<f64>,
+}
+
+/// Mesh stiffness over the revolution for each crack severity: (mesh cycles, N/m) per
+/// severity, the cracked tooth entering at cycle 0. With `cycles = Some(n)` only the window
+/// [-1, n - 1] cycles (the end of the revolution wrapped before 0), otherwise the whole
+/// revolution [0, Z_p).
+pub fn mesh_stiffness_curves(
+    cfg: &Config,
+    cracks: &[f64],
+    cycles: Option<f64>,
+    samples_per_mesh: usize,
+) -> Result<Vec<StiffnessCurve>, PlotError> {
+    let mut out = Vec::new();
+    for &c in cracks {
+        let m = MeshStiffness::from_config(cfg, c)?;
+        let rev = m
+            .revolution(samples_per_mesh.max(2))
+            .map_err(crate::Error::from)?;
+        let z = m.pair.pinion.teeth as f64;
+        let mut pts: Vec<(f64, f64)> = rev
+            .theta_rad
+            .iter()
+            .zip(&rev.k_mesh_hertz_n_per_m)
+            .map(|(th, k)| (th * z / std::f64::consts::TAU, *k))
+            .collect();
+        if let Some(n) = cycles.filter(|&n| n < z) {
+            for p in pts.iter_mut() {
+                if p.0 > z - 1.0 {
+                    p.0 -= z;
+                }
+            }
+            pts.retain(|p| p.0 >= -1.0 && p.0 <= n - 1.0);
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        out.push(StiffnessCurve {
+            crack: c,
+            cycles: pts.iter().map(|p| p.0).collect(),
+            k_n_per_m: pts.iter().map(|p| p.1).collect(),
+        });
+    }
+    Ok(out)
+}
+
+/// Mesh stiffness (structural pairs with the constant Hertz contact, eq. 11) for several crack
+/// severities over mesh cycles (figure 4b). See [`mesh_stiffness_curves`] for `cycles`.
+pub fn mesh_stiffness(
+    cfg: &Config,
+    cracks: &[f64],
+    cycles: Option<f64>,
+    samples_per_mesh: usize,
+    title: Option<&str>,
+) -> Result<Figure, PlotError> {
+    if cracks.is_empty() {
+        return Err(PlotError::Data("no crack severities given".into()));
+    }
+    let curves = mesh_stiffness_curves(cfg, cracks, cycles, samples_per_mesh)?;
+    let series = curves
+        .into_iter()
+        .map(|c| {
+            Series::line(
+                format!("crack {:.0} %", 100.0 * c.crack),
+                c.cycles,
+                c.k_n_per_m.iter().map(|v| v * 1e-8).collect(),
+            )
+        })
+        .collect();
+    let chart = LineChart {
+        title: String::new(),
+        x_label: "mesh cycles (cracked tooth enters at 0)".into(),
+        y_label: "mesh stiffness (10⁸ N/m)".into(),
+        series,
+        markers: vec![Marker {
+            x: 0.0,
+            label: "cracked tooth".into(),
+        }],
+        ..Default::default()
+    };
+    Ok(Figure::grid(
+        title.unwrap_or("Mesh stiffness for several crack severities"),
+        vec![chart],
+        1,
+    ))
+}
+
+/// The cracked tooth pair along the path of contact at one crack severity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilmCurve {
+    /// Crack severity.
+    pub crack: f64,
+    /// Mesh position (m).
+    pub s_m: Vec<f64>,
+    /// Load of the cracked tooth pair (N).
+    pub force_n: Vec<f64>,
+    /// Film thickness (m): minimum film (from a map) or central film (from a run).
+    pub film_m: Vec<f64>,
+    /// Friction coefficient |mu|.
+    pub mu: Vec<f64>,
+}
+
+/// (pinion tooth, mesh position m, force N) of a pair in contact.
+type Share = Option<(u32, f64, f64)>;
+
+/// Static load sharing (eqs. 12-13) of `law` at pinion angle `theta`: forces per slot.
+fn static_sharing(
+    pair: &GearPair,
+    law: &MapLaw,
+    cracked: bool,
+    theta: f64,
+    force_n: f64,
+) -> Result<[Share; 2], PlotError> {
+    let pairs = pair.pairs_in_contact(theta);
+    let total = |d: f64| -> Result<([Share; 2], f64), PlotError> {
+        let mut out = [None, None];
+        let mut sum = 0.0;
+        for (o, p) in out.iter_mut().zip(pairs.iter()) {
+            if let Some(p) = p {
+                let (f, _) = law
+                    .force(p.s_m, cracked && p.pinion_tooth == 0, d)
+                    .map_err(PlotError::Data)?;
+                *o = Some((p.pinion_tooth, p.s_m, f));
+                sum += f;
+            }
+        }
+        Ok((out, sum))
+    };
+    let (mut lo, mut hi) = (0.0, 1e-6);
+    while total(hi)?.1 < force_n {
+        hi *= 2.0;
+        if hi > 1e-2 {
+            return Err(PlotError::Data(format!(
+                "no mesh deflection carries {force_n} N"
+            )));
+        }
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if total(mid)?.1 < force_n {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-15 {
+            break;
+        }
+    }
+    Ok(total(0.5 * (lo + hi))?.0)
+}
+
+/// Minimum film thickness and friction of the cracked tooth pair along the path of contact
+/// from the lubricated contact map, under the quasi-static load sharing of the pairs in
+/// contact (deformation coordination, eqs. 12-13) at `load_fraction` of the nominal mesh
+/// force T_p / r_bp, for each crack severity; `points` positions along the path.
+pub fn film_curves_from_map(
+    cfg: &Config,
+    map: &ContactMap,
+    cracks: &[f64],
+    load_fraction: f64,
+    points: usize,
+) -> Result<Vec<FilmCurve>, PlotError> {
+    let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    let speed = cfg.operating.pinion_speed_rpm;
+    let force = load_fraction * cfg.operating.pinion_torque_n_m / pair.pinion.base_m;
+    let points = points.max(2);
+    let mut out = Vec::new();
+    for &c in cracks {
+        let structure = MeshStiffness::from_config(cfg, c)?;
+        let table = StiffnessTable::new(&structure, 513).map_err(crate::Error::from)?;
+        let law = MapLaw::new(
+            MapLookup::new(map, speed, true, cfg.maps.clamp)?,
+            table,
+            None,
+        );
+        let f_min = law.lookup.load_range_n().0;
+        let mut curve = FilmCurve {
+            crack: c,
+            s_m: Vec::new(),
+            force_n: Vec::new(),
+            film_m: Vec::new(),
+            mu: Vec::new(),
+        };
+        let (sa, se) = (pair.s_start_m, pair.s_end_m);
+        for i in 0..points {
+            // cell mid-points: never exactly on the ends of the path
+            let s = sa + (se - sa) * (i as f64 + 0.5) / points as f64;
+            let theta = (s - sa) / pair.pinion.base_m; // tooth 0 sits at s
+            let shares = static_sharing(&pair, &law, structure.crack.is_some(), theta, force)?;
+            let Some((_, s0, f0)) = shares.iter().flatten().find(|p| p.0 == 0).copied() else {
+                continue;
+            };
+            let smp = law.lookup.sample(f0.max(f_min), s0)?;
+            curve.s_m.push(s0);
+            curve.force_n.push(f0);
+            curve.film_m.push(smp.h_min_m);
+            curve.mu.push(smp.mu.abs());
+        }
+        out.push(curve);
+    }
+    Ok(out)
+}
+
+/// The cracked tooth pair (pinion tooth 0) in a simulated record: its first complete pass
+/// along the path of contact, with the central film h_c and |mu| of its slot.
+pub fn film_curve_from_run(rec: &SimRecord) -> Result<FilmCurve, PlotError> {
+    let cfg = rec.config.as_ref().ok_or_else(|| {
+        PlotError::Data(format!(
+            "{}: no stored configuration (config_toml)",
+            rec.source
+        ))
+    })?;
+    let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    let omega = rpm_to_rad_s(rec.speed_rpm);
+    let (s, h, mu, f) = (
+        rec.signal("s")?,
+        rec.signal("h_c")?,
+        rec.signal("mu")?,
+        rec.signal("tooth_force")?,
+    );
+    let k = s.columns();
+    let tol = 1e-9 * pair.n1n2_m.max(1e-3);
+    let mut curve = FilmCurve {
+        crack: rec.crack,
+        s_m: Vec::new(),
+        force_n: Vec::new(),
+        film_m: Vec::new(),
+        mu: Vec::new(),
+    };
+    // a pass already under way at the start of the record is incomplete: skip it (a pass
+    // that starts within a step and a half of the path start is whole)
+    let step_travel = pair.pinion.base_m * omega * rec.dt_s;
+    let mut skipping = rec
+        .t
+        .first()
+        .is_some_and(|&t| pair.tooth_position_m(0, omega * t) > pair.s_start_m + 1.5 * step_travel);
+    let mut started = false;
+    for (i, &t) in rec.t.iter().enumerate() {
+        let s0 = pair.tooth_position_m(0, omega * t);
+        match (0..k).find(|&c| (s.data[i * k + c] - s0).abs() <= tol) {
+            Some(c) if !skipping => {
+                started = true;
+                curve.s_m.push(s0);
+                curve.film_m.push(h.data[i * k + c]);
+                curve.mu.push(mu.data[i * k + c].abs());
+                curve.force_n.push(f.data[i * k + c]);
+            }
+            Some(_) => {}
+            None if started => break,
+            None => skipping = false,
+        }
+    }
+    if curve.s_m.is_empty() {
+        return Err(PlotError::Data(format!(
+            "{}: the cracked tooth makes no complete pass in the record",
+            rec.source
+        )));
+    }
+    Ok(curve)
+}
+
+/// Markers of the double/single contact zones of a tooth pair along the path (mm).
+fn zone_markers(pair: &GearPair) -> Vec<Marker> {
+    let (sa, se, pb) = (pair.s_start_m, pair.s_end_m, pair.base_pitch_m);
+    let mut m = vec![
+        Marker {
+            x: (se - pb) * 1e3,
+            label: "DTC | STC".into(),
+        },
+        Marker {
+            x: (sa + pb) * 1e3,
+            label: "STC | DTC".into(),
+        },
+        Marker {
+            x: pair.s_pitch_m * 1e3,
+            label: "pitch".into(),
+        },
+    ];
+    m.retain(|v| v.x > sa * 1e3 && v.x < se * 1e3);
+    m
+}
+
+/// Film, friction and load of the cracked tooth pair along the path of contact, one curve per
+/// crack severity (figure 5). `film_label` names the film ("minimum film h_min" for a map,
+/// "central film h_c" for runs).
+pub fn film_figure(
+    curves: &[FilmCurve],
+    pair: &GearPair,
+    film_label: &str,
+    labels: &[String],
+    title: &str,
+) -> Result<Figure, PlotError> {
+    if curves.is_empty() {
+        return Err(PlotError::Data("no film curves".into()));
+    }
+    let label = |i: usize, c: &FilmCurve| {
+        labels
+            .get(i)
+            .filter(|l| !l.is_empty())
+            .cloned()
+            .unwrap_or_else(|| format!("crack {:.0} %", 100.0 * c.crack))
+    };
+    let s_mm = |c: &FilmCurve| c.s_m.iter().map(|v| v * 1e3).collect::<Vec<_>>();
+    let mk = |y_label: &str, f: &dyn Fn(&FilmCurve) -> Vec<f64>| LineChart {
+        title: String::new(),
+        x_label: "mesh position s along the line of action (mm)".into(),
+        y_label: y_label.into(),
+        series: curves
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Series::line(label(i, c), s_mm(c), f(c)))
+            .collect(),
+        markers: zone_markers(pair),
+        ..Default::default()
+    };
+    let panels = vec![
+        mk(&format!("{film_label} (µm)"), &|c| {
+            c.film_m.iter().map(|v| v * 1e6).collect()
+        }),
+        mk("friction coefficient |µ|", &|c| c.mu.clone()),
+        mk("cracked pair load (kN)", &|c| {
+            c.force_n.iter().map(|v| v * 1e-3).collect()
+        }),
+    ];
+    let mut fig = Figure::grid(title, panels, 1);
+    fig.size = (1000, 1250);
+    Ok(fig)
+}
+
+/// Figure 5 from a contact map: see [`film_curves_from_map`].
+pub fn film_from_map(
+    cfg: &Config,
+    map: &ContactMap,
+    cracks: &[f64],
+    load_fraction: f64,
+    title: Option<&str>,
+) -> Result<Figure, PlotError> {
+    let curves = film_curves_from_map(cfg, map, cracks, load_fraction, 241)?;
+    let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    film_figure(
+        &curves,
+        &pair,
+        "minimum film h_min",
+        &[],
+        title.unwrap_or("Cracked tooth pair along the path of contact (map, static load sharing)"),
+    )
+}
+
+/// Figure 5 from simulated runs (one per crack severity): see [`film_curve_from_run`].
+pub fn film_from_runs(
+    records: &[SimRecord],
+    labels: &[String],
+    title: Option<&str>,
+) -> Result<Figure, PlotError> {
+    let curves = records
+        .iter()
+        .map(film_curve_from_run)
+        .collect::<Result<Vec<_>, _>>()?;
+    let cfg = records[0]
+        .config
+        .as_ref()
+        .ok_or_else(|| PlotError::Data("no stored configuration".into()))?;
+    let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    film_figure(
+        &curves,
+        &pair,
+        "central film h_c",
+        labels,
+        title.unwrap_or("Cracked tooth pair along the path of contact (dynamic runs)"),
+    )
+}
+
+/// RMS and kurtosis of dte, z_p and x_p against crack severity, one line per model (and speed
+/// when there are several), figure 9.
+pub fn indicators(rows: &[IndicatorRow], title: Option<&str>) -> Result<Figure, PlotError> {
+    if rows.is_empty() {
+        return Err(PlotError::Data("no indicator rows".into()));
+    }
+    let mut groups: Vec<(String, f64)> = Vec::new();
+    for r in rows {
+        if !groups.iter().any(|g| g.0 == r.model && g.1 == r.speed_rpm) {
+            groups.push((r.model.clone(), r.speed_rpm));
+        }
+    }
+    let speeds_differ = groups.iter().any(|g| g.1 != groups[0].1);
+    type Get = fn(&IndicatorRow) -> f64;
+    let quantities: [(&str, &str, Get); 6] = [
+        ("DTE RMS", "µm", |r| r.dte_rms_m * 1e6),
+        ("z_p RMS (LOA)", "µm", |r| r.z_p_rms_m * 1e6),
+        ("x_p RMS (OLOA)", "µm", |r| r.x_p_rms_m * 1e6),
+        ("DTE kurtosis", "", |r| r.dte_kurtosis),
+        ("z_p kurtosis (LOA)", "", |r| r.z_p_kurtosis),
+        ("x_p kurtosis (OLOA)", "", |r| r.x_p_kurtosis),
+    ];
+    let panels = quantities
+        .iter()
+        .map(|(name, unit, get)| {
+            let series = groups
+                .iter()
+                .map(|(model, speed)| {
+                    let mut pts: Vec<(f64, f64)> = rows
+                        .iter()
+                        .filter(|r| &r.model == model && r.speed_rpm == *speed)
+                        .map(|r| (100.0 * r.crack, get(r)))
+                        .collect();
+                    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    let label = if speeds_differ {
+                        format!("{} {speed:.0} rpm", model.to_uppercase())
+                    } else {
+                        model.to_uppercase()
+                    };
+                    Series::line(
+                        label,
+                        pts.iter().map(|p| p.0).collect(),
+                        pts.iter().map(|p| p.1).collect(),
+                    )
+                    .with_style(SeriesStyle::LinePoints)
+                })
+                .collect();
+            LineChart {
+                title: name.to_string(),
+                x_label: "crack severity (%)".into(),
+                y_label: axis(name, unit),
+                series,
+                ..Default::default()
+            }
+        })
+        .collect();
+    Ok(Figure::grid(
+        title.unwrap_or("Condition indicators against crack severity"),
+        panels,
+        3,
+    ))
+}
+
+/// Two runs of `signal` over each other (e.g. the check mode's surrogate and coupled runs),
+/// with their difference a - b in a second panel when both share the time grid.
+pub fn overlay(
+    a: &SimRecord,
+    b: &SimRecord,
+    labels: [&str; 2],
+    signal: &str,
+    revolutions: Option<f64>,
+    title: Option<&str>,
+) -> Result<Figure, PlotError> {
+    let (sa, sb) = (a.signal(signal)?, b.signal(signal)?);
+    let (f, unit) = display_units(signal, &sa.units);
+    let t0 = a.t[0].min(b.t[0]);
+    let name = signal_name(signal);
+    let mut series = Vec::new();
+    let mut cols = Vec::new();
+    for (k, (rec, sig)) in [(a, sa), (b, sb)].into_iter().enumerate() {
+        let n = window(rec, revolutions);
+        let t: Vec<f64> = rec.t[..n].iter().map(|v| (v - t0) * 1e3).collect();
+        let ys: Vec<Vec<f64>> = (0..sig.columns())
+            .map(|c| sig.column(c)[..n].iter().map(|v| v * f).collect())
+            .collect();
+        for (c, y) in ys.iter().enumerate() {
+            let l = if sig.columns() > 1 {
+                format!("{}, pair slot {}", labels[k], c + 1)
+            } else {
+                labels[k].to_string()
+            };
+            series.push(Series::line(l, t.clone(), y.clone()));
+        }
+        cols.push((t, ys));
+    }
+    let mut panels = vec![LineChart {
+        title: String::new(),
+        x_label: "time (ms)".into(),
+        y_label: axis(&name, &unit),
+        series,
+        ..Default::default()
+    }];
+    let same_grid = cols[0].0.len() == cols[1].0.len()
+        && cols[0].1.len() == cols[1].1.len()
+        && cols[0]
+            .0
+            .iter()
+            .zip(&cols[1].0)
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(1.0));
+    if same_grid {
+        let diff = cols[0]
+            .1
+            .iter()
+            .zip(&cols[1].1)
+            .enumerate()
+            .map(|(c, (ya, yb))| {
+                Series::line(
+                    if cols[0].1.len() > 1 {
+                        format!("pair slot {}", c + 1)
+                    } else {
+                        String::new()
+                    },
+                    cols[0].0.clone(),
+                    ya.iter().zip(yb).map(|(p, q)| p - q).collect(),
+                )
+            })
+            .collect();
+        panels.push(LineChart {
+            title: format!("difference {} - {}", labels[0], labels[1]),
+            x_label: "time (ms)".into(),
+            y_label: axis(&format!("Δ {name}"), &unit),
+            series: diff,
+            ..Default::default()
+        });
+    }
+    let title = title
+        .map(str::to_string)
+        .unwrap_or_else(|| format!("{name}: {} vs {}", labels[0], labels[1]));
+    let mut fig = Figure::grid(title, panels, 1);
+    if fig.panels.len() == 2 {
+        fig.size = (1000, 900);
+    }
+    Ok(fig)
+}

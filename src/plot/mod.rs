@@ -1,0 +1,166 @@
+//! Plots as PNG and SVG with no system library: `plotters` with its pure-Rust bitmap and SVG
+//! backends and a bundled TTF font (DejaVu Sans, `assets/fonts/`), registered once.
+//!
+//! Two layers:
+//! * drawing ([`figure`], [`line_chart`], [`render_as`]) from plain data: a [`Figure`] is a grid of
+//!   [`LineChart`] panels, each with [`Series`] (x/y slices, label, style), vertical
+//!   [`Marker`]s (e.g. mesh harmonics), axis labels with their units and an optional log scale;
+//! * the paper's figures built from the project's data ([`figures`]): time series (figure 6),
+//!   spectra (7-8), mesh stiffness (4b), film and friction along the path of contact (5),
+//!   condition indicators against crack (9) and surrogate/coupled overlays.
+//!
+//! The output format follows the extension of the path: `.png`, `.svg`, or none for both
+//! (`F.png` and `F.svg`). Every file is written atomically (temporary name, then rename).
+
+pub mod data;
+pub mod figures;
+mod render;
+
+pub use data::{read_sweep_csv, IndicatorRow, Signal, SimRecord};
+pub use render::{figure, line_chart, render_as, Format};
+
+use std::path::PathBuf;
+
+/// Errors of the plotting layer.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The output file could not be written.
+    #[error("cannot write plot {path}: {message}", path = .path.display())]
+    Io {
+        /// File concerned.
+        path: PathBuf,
+        /// What the operating system or the encoder said.
+        message: String,
+    },
+    /// The output path has an extension that is neither `png` nor `svg`.
+    #[error("plot output {path}: unknown extension (use .png, .svg, or none for both)", path = .path.display())]
+    Extension {
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// The drawing backend failed.
+    #[error("drawing failed: {0}")]
+    Backend(String),
+    /// The bundled font could not be registered.
+    #[error("the bundled font assets/fonts/DejaVuSans.ttf is not a valid TrueType font")]
+    Font,
+    /// The data cannot be plotted (empty, mismatched lengths, missing column or signal).
+    #[error("{0}")]
+    Data(String),
+    /// An input HDF5 file could not be read.
+    #[error(transparent)]
+    H5(#[from] crate::io::h5::H5Error),
+    /// A contact map is unusable.
+    #[error(transparent)]
+    Map(#[from] crate::maps::MapError),
+    /// Model set-up failed (configuration, geometry, stiffness).
+    #[error(transparent)]
+    Model(#[from] crate::Error),
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeriesStyle {
+    /// Solid line (NaN values break the line).
+    #[default]
+    Line,
+    /// Dashed line.
+    Dashed,
+    /// Markers only.
+    Points,
+    /// Line with markers.
+    LinePoints,
+}
+
+/// One curve of a panel.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Legend text ("" = no legend entry).
+    pub label: String,
+    /// Abscissae (plot units).
+    pub x: Vec<f64>,
+    /// Ordinates (plot units), same length as `x`; non-finite values leave gaps.
+    pub y: Vec<f64>,
+    /// Drawing style.
+    pub style: SeriesStyle,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn line(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            style: SeriesStyle::Line,
+        }
+    }
+
+    /// The same series with another style.
+    pub fn with_style(mut self, style: SeriesStyle) -> Self {
+        self.style = style;
+        self
+    }
+}
+
+/// A vertical line across a panel at `x`, with an optional label at its top.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Marker {
+    /// Position (plot units of the x axis).
+    pub x: f64,
+    /// Label ("" = none).
+    pub label: String,
+}
+
+/// One panel: axes, curves and markers.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LineChart {
+    /// Panel caption.
+    pub title: String,
+    /// x-axis description with its unit, e.g. "time (ms)".
+    pub x_label: String,
+    /// y-axis description with its unit, e.g. "DTE (µm)".
+    pub y_label: String,
+    /// Curves.
+    pub series: Vec<Series>,
+    /// Vertical markers.
+    pub markers: Vec<Marker>,
+    /// Logarithmic y axis (non-positive values are left out).
+    pub log_y: bool,
+    /// Fixed x range; `None` = the data's.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range; `None` = the data's with a 5 % margin.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// A grid of panels under one title.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Title over the whole figure ("" = none).
+    pub title: String,
+    /// Panels, row by row.
+    pub panels: Vec<LineChart>,
+    /// Panels per row (at least 1).
+    pub columns: usize,
+    /// Size in pixels (PNG) / user units (SVG).
+    pub size: (u32, u32),
+}
+
+impl Figure {
+    /// A figure of `panels` in `columns` columns, sized 640 x 420 per panel (plus the title).
+    pub fn grid(title: impl Into<String>, panels: Vec<LineChart>, columns: usize) -> Self {
+        let columns = columns.max(1);
+        let rows = panels.len().div_ceil(columns).max(1);
+        let (w, h) = if panels.len() <= 1 {
+            (1000, 620)
+        } else {
+            (640 * columns as u32, 420 * rows as u32 + 50)
+        };
+        Self {
+            title: title.into(),
+            panels,
+            columns,
+            size: (w, h),
+        }
+    }
+}
