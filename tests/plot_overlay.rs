@@ -1,5 +1,6 @@
-//! Overlay of a check-mode style file (groups `surrogate/` and `coupled/` holding the
-//! datasets of a simulate output): read through the library and through the CLI.
+//! Overlay of a check-mode file (groups `surrogate/` and `coupled/` holding the datasets of
+//! a simulate output): a synthetic one through the library and the CLI, and a real
+//! `tribogear check` output on the tiny configuration.
 
 use assert_cmd::Command;
 use tribogear::io::h5::H5Writer;
@@ -68,4 +69,61 @@ fn overlay_of_a_check_file_library_and_cli() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
     assert!(svg.contains("tooth force: surrogate vs coupled") && svg.contains("kN"));
+}
+
+#[test]
+fn overlay_of_a_real_check_run() {
+    const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let run = |args: &[&str]| {
+        let o = Command::cargo_bin("tribogear")
+            .unwrap()
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    run(&["maps", "build", "--config", TINY, "--out", &p("m.h5")]);
+    run(&[
+        "check",
+        "--config",
+        TINY,
+        "--maps",
+        &p("m.h5"),
+        "--cycles",
+        "1",
+        "--lead-cycles",
+        "1",
+        "--out",
+        &p("check.h5"),
+    ]);
+    for signal in ["dte", "h_c"] {
+        let out = dir.path().join(format!("ov_{signal}"));
+        run(&[
+            "plot",
+            "overlay",
+            &p("check.h5"),
+            "--signal",
+            signal,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let svg = std::fs::read_to_string(out.with_extension("svg")).unwrap();
+        assert!(svg.contains("surrogate vs coupled"), "{signal}");
+        assert!(svg.contains("difference surrogate - coupled"), "{signal}");
+        let png = std::fs::read(out.with_extension("png")).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    }
+    // empty tooth-pair slots are gaps, not zeros
+    let r = SimRecord::read(&dir.path().join("check.h5"), "coupled").unwrap();
+    let h = r.column_masked("h_c", 1).unwrap();
+    let s = r.signal("s").unwrap().column(1);
+    for (h, s) in h.iter().zip(&s) {
+        assert_eq!(h.is_nan(), s.is_nan());
+    }
 }

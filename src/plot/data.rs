@@ -137,6 +137,28 @@ impl SimRecord {
         })
     }
 
+    /// Column `c` of `name` with the samples of an empty tooth-pair slot (mesh position `s`
+    /// not finite) set to NaN, so that they leave gaps instead of drawing zeros; scalar
+    /// signals unchanged.
+    pub fn column_masked(&self, name: &str, c: usize) -> Result<Vec<f64>, PlotError> {
+        let sig = self.signal(name)?;
+        let mut v = sig.column(c);
+        if sig.columns() > 1 && name != "s" {
+            if let Some(s) = self
+                .signals
+                .get("s")
+                .filter(|s| s.columns() == sig.columns())
+            {
+                for (x, p) in v.iter_mut().zip(s.column(c)) {
+                    if !p.is_finite() {
+                        *x = f64::NAN;
+                    }
+                }
+            }
+        }
+        Ok(v)
+    }
+
     /// Pinion teeth (from the stored configuration; the paper's 42 if none is stored).
     pub fn teeth_pinion(&self) -> u32 {
         self.config

@@ -93,7 +93,10 @@ pub fn timeseries(
             .cloned()
             .unwrap_or_else(|| rec.default_label());
         for c in 0..sig.columns() {
-            let y: Vec<f64> = sig.column(c)[..n].iter().map(|v| v * f).collect();
+            let y: Vec<f64> = rec.column_masked(signal, c)?[..n]
+                .iter()
+                .map(|v| v * f)
+                .collect();
             let l = if sig.columns() > 1 {
                 format!("{label}, pair slot {}", c + 1)
             } else {
@@ -711,8 +714,11 @@ pub fn overlay(
         let n = window(rec, revolutions);
         let t: Vec<f64> = rec.t[..n].iter().map(|v| (v - t0) * 1e3).collect();
         let ys: Vec<Vec<f64>> = (0..sig.columns())
-            .map(|c| sig.column(c)[..n].iter().map(|v| v * f).collect())
-            .collect();
+            .map(|c| {
+                rec.column_masked(signal, c)
+                    .map(|y| y[..n].iter().map(|v| v * f).collect())
+            })
+            .collect::<Result<_, _>>()?;
         for (c, y) in ys.iter().enumerate() {
             let l = if sig.columns() > 1 {
                 format!("{}, pair slot {}", labels[k], c + 1)

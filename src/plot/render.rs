@@ -355,6 +355,8 @@ fn draw_contents<'a, DB: DrawingBackend + 'a, Y>(
 where
     Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
 {
+    let xspan = chart.x_range().end - chart.x_range().start;
+    let yspan = if p.log_y { 0.0 } else { y1 - y0 };
     chart
         .configure_mesh()
         .x_desc(p.x_label.as_str())
@@ -365,8 +367,8 @@ where
         .bold_line_style(RGBColor(210, 210, 210))
         .x_labels(8)
         .y_labels(8)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| tick(*v, xspan))
+        .y_label_formatter(&|v| tick(*v, yspan))
         .draw()
         .map_err(be)?;
 
@@ -465,10 +467,11 @@ where
     Ok(())
 }
 
-/// Tick label: plain for moderate magnitudes, exponent form otherwise.
-fn tick(v: f64) -> String {
+/// Tick label: plain for moderate magnitudes, exponent form otherwise; rounding noise
+/// (below 1e-9 of the axis span) is zero.
+fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    if a <= 1e-9 * span.abs() {
         "0".into()
     } else if !(1e-3..1e5).contains(&a) {
         format!("{v:.1e}")
@@ -510,9 +513,10 @@ mod tests {
 
     #[test]
     fn ticks() {
-        assert_eq!(tick(0.0), "0");
-        assert_eq!(tick(2.5), "2.5");
-        assert_eq!(tick(1500.0), "1500");
-        assert_eq!(tick(1.5e8), "1.5e8");
+        assert_eq!(tick(0.0, 1.0), "0");
+        assert_eq!(tick(-5.6e-17, 0.8), "0");
+        assert_eq!(tick(2.5, 1.0), "2.5");
+        assert_eq!(tick(1500.0, 1.0), "1500");
+        assert_eq!(tick(1.5e8, 1.0), "1.5e8");
     }
 }
