@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 use tribogear::analysis::indicators::Indicators;
 use tribogear::config::ContactModel;
-use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, WindowRun};
+use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, FilmModel, WindowRun};
 use tribogear::io::output::write_check_h5;
 
 #[derive(Debug, clap::Args)]
@@ -37,6 +37,12 @@ pub struct Args {
     /// Deformation-coordination tolerance of a coupled step (relative, eq. 19).
     #[arg(long, value_name = "TOL", default_value_t = 1e-5)]
     tol: f64,
+    /// Film of the coupled window: transient (the paper's eq. 14 with its squeeze term), or
+    /// the diagnostics steady (a steady solve per step, no squeeze) and steady-damped (steady
+    /// plus the surrogate's quasi-static squeeze damper: the surrogate's own model solved
+    /// exactly, so its gap to the surrogate is the map's interpolation error alone).
+    #[arg(long, value_enum, default_value = "transient")]
+    film: FilmArg,
     /// Write both windows as HDF5 (groups surrogate/ and coupled/).
     #[arg(long, value_name = "FILE.h5")]
     out: Option<PathBuf>,
@@ -49,6 +55,13 @@ pub struct Args {
 enum ModelArg {
     Tdc,
     Ddc,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum FilmArg {
+    Transient,
+    Steady,
+    SteadyDamped,
 }
 
 #[derive(Serialize)]
@@ -90,6 +103,7 @@ struct Report {
     dt_s: f64,
     warmup_steps: usize,
     force_tol: f64,
+    film: String,
     surrogate: Side,
     coupled: Side,
     diff: CheckDiff,
@@ -123,6 +137,15 @@ pub fn run(a: Args) -> Result<()> {
         cycles: a.cycles,
         lead_cycles: a.lead_cycles.max(0.0),
         force_tol: a.tol,
+        film: match a.film {
+            FilmArg::Transient => FilmModel::Transient,
+            FilmArg::Steady => FilmModel::QuasiSteady {
+                squeeze_damper: false,
+            },
+            FilmArg::SteadyDamped => FilmModel::QuasiSteady {
+                squeeze_damper: true,
+            },
+        },
         ..CheckSettings::default()
     };
     let pb = ProgressBar::new(0);
@@ -150,6 +173,7 @@ pub fn run(a: Args) -> Result<()> {
         dt_s: out.settings.dt_s(),
         warmup_steps: out.warmup_steps,
         force_tol: a.tol,
+        film: format!("{:?}", a.film).to_lowercase(),
         speedup: (c.wall_s / c.steps as f64) / (s.wall_s / s.steps as f64),
         diff: CheckDiff::of(&out.surrogate.record, &out.coupled.record),
         surrogate: s,

@@ -6,6 +6,7 @@ mod ehl;
 pub mod maps;
 mod modes;
 mod plot;
+mod reproduce;
 mod simulate;
 mod spectrum;
 mod stiffness;
@@ -46,6 +47,8 @@ enum Command {
     /// PNG/SVG figures: time series, spectra, mesh stiffness, film, indicators, overlays.
     #[command(subcommand)]
     Plot(plot::Command),
+    /// The paper's study end to end: runs, check, figures and a report in one folder.
+    Reproduce(reproduce::Args),
 }
 
 /// Parse the command line and run.
@@ -61,6 +64,7 @@ pub fn run() -> Result<()> {
         Command::Sweep(a) => sweep::run(a),
         Command::Spectrum(a) => spectrum::run(a),
         Command::Plot(c) => plot::run(c),
+        Command::Reproduce(a) => reproduce::run(a),
     }
 }
 

@@ -52,20 +52,20 @@ pub struct Args {
 /// One row of the study.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Row {
-    case: usize,
-    model: String,
-    crack: f64,
-    speed_rpm: f64,
-    dte_rms: f64,
-    dte_kurtosis: f64,
-    dte_peak_to_peak: f64,
-    z_p_rms: f64,
-    z_p_kurtosis: f64,
-    x_p_rms: f64,
-    x_p_kurtosis: f64,
+    pub case: usize,
+    pub model: String,
+    pub crack: f64,
+    pub speed_rpm: f64,
+    pub dte_rms: f64,
+    pub dte_kurtosis: f64,
+    pub dte_peak_to_peak: f64,
+    pub z_p_rms: f64,
+    pub z_p_kurtosis: f64,
+    pub x_p_rms: f64,
+    pub x_p_kurtosis: f64,
 }
 
-fn model(name: &str) -> Result<ContactModel> {
+pub fn model(name: &str) -> Result<ContactModel> {
     Ok(match name.trim() {
         "tdc" => ContactModel::Tdc,
         "ddc" => ContactModel::Ddc,
@@ -75,7 +75,7 @@ fn model(name: &str) -> Result<ContactModel> {
     })
 }
 
-fn to_csv(rows: &[Row]) -> String {
+pub fn to_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "case,model,crack,speed_rpm,dte_rms_m,dte_kurtosis,dte_peak_to_peak_m,z_p_rms_m,z_p_kurtosis,x_p_rms_m,x_p_kurtosis\n",
     );
@@ -214,8 +214,20 @@ pub fn run(a: Args) -> Result<()> {
     } else {
         None
     };
+    let rows = run_cases(&cfg, map.as_ref(), &cases, a.revolutions)?;
+    emit(&rows, &a)
+}
+
+/// Run sweep cases `(case index, model, crack, speed)` in parallel with a progress bar
+/// (stderr); `revolutions` overrides the recorded window. Shared with `reproduce`.
+pub fn run_cases(
+    cfg: &tribogear::config::Config,
+    map: Option<&tribogear::maps::ContactMap>,
+    cases: &[(usize, ContactModel, f64, f64)],
+    revolutions: Option<f64>,
+) -> Result<Vec<Row>> {
     let pb = ProgressBar::new(cases.len() as u64);
-    let rows: Vec<Row> = cases
+    cases
         .par_iter()
         .progress_with(pb)
         .map(|&(case, m, crack, speed)| -> Result<Row> {
@@ -223,11 +235,11 @@ pub fn run(a: Args) -> Result<()> {
             c.simulation.model = m;
             c.crack.severity = crack;
             c.operating.pinion_speed_rpm = speed;
-            if let Some(r) = a.revolutions {
+            if let Some(r) = revolutions {
                 c.simulation.revolutions = r;
             }
             c.validate().with_context(|| format!("case {case}"))?;
-            let sim = simulate(&c, map.as_ref(), |_, _| {})
+            let sim = simulate(&c, map, |_, _| {})
                 .with_context(|| format!("case {case}: {m:?}, crack {crack}, {speed} rpm"))?;
             let s = Summary::of(&sim);
             Ok(Row {
@@ -244,6 +256,5 @@ pub fn run(a: Args) -> Result<()> {
                 x_p_kurtosis: s.x_p.kurtosis,
             })
         })
-        .collect::<Result<_>>()?;
-    emit(&rows, &a)
+        .collect()
 }

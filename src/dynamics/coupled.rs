@@ -38,6 +38,24 @@ use crate::ehl::{EhlError, EhlWorkspace, Lubricant, SolverSettings, TransientSta
 use crate::maps::{ContactMap, MapLookup};
 use rayon::prelude::*;
 
+/// How the coupled window treats the lubricant film.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FilmModel {
+    /// The paper's model: one backward-Euler step of eq. 14 (squeeze term from the previous
+    /// time level) per pair and step.
+    #[default]
+    Transient,
+    /// Diagnostics: a steady EHL solve per pair and step (no film history), with the
+    /// quasi-static squeeze damper of the surrogate (`squeeze_damper`) or none. With the
+    /// damper this is the surrogate's model solved exactly, so its distance to the surrogate
+    /// is the map's interpolation error alone, and its distance to the transient run is the
+    /// error of the surrogate's squeeze model.
+    QuasiSteady {
+        /// Add the film's quasi-static squeeze damping, as the surrogate does.
+        squeeze_damper: bool,
+    },
+}
+
 /// Settings of a check run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckSettings {
@@ -51,6 +69,8 @@ pub struct CheckSettings {
     pub force_tol: f64,
     /// Maximum coupling passes per step before the step fails.
     pub max_passes: usize,
+    /// Film model of the coupled window (lubricated check only).
+    pub film: FilmModel,
 }
 
 impl Default for CheckSettings {
@@ -60,6 +80,7 @@ impl Default for CheckSettings {
             lead_cycles: 2.0,
             force_tol: 1e-5,
             max_passes: 40,
+            film: FilmModel::Transient,
         }
     }
 }
@@ -152,6 +173,8 @@ struct PairLin {
     mu: f64,
     h_c_m: f64,
     h_up_m: f64,
+    /// squeeze damping seen at the mesh deflection rate (N s/m; quasi-steady film only)
+    damping_n_s_per_m: f64,
 }
 
 impl PairLin {
@@ -221,7 +244,16 @@ impl PairLaw for CoupledLaw {
             Ok((0.0, 0.0))
         }
     }
-    // no squeeze damper: the squeeze film is in the transient EHL solution itself
+    // the transient film carries its squeeze term itself; the quasi-steady diagnostic adds
+    // the surrogate's damper, (k_e / k_c)^2-reduced like there
+    fn damping(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<f64, String> {
+        // the driver's first `prepare` of a step (to learn the pairs) comes before their laws
+        // are set: zero there; the step's own `prepare` sees the laws
+        Ok(self
+            .slot(s_m, cracked)
+            .map(|l| l.damping_n_s_per_m)
+            .unwrap_or(0.0))
+    }
 }
 
 /// Contact solution of one pair at one force.
@@ -230,6 +262,9 @@ struct Solved {
     h0_m: f64,
     mu: f64,
     h_c_m: f64,
+    /// steady solutions only (NaN otherwise): compliance (m/N), squeeze damping (N s/m)
+    compliance_m_per_n: f64,
+    squeeze_n_s_per_m: f64,
     state: Option<TransientState>,
 }
 
@@ -255,6 +290,7 @@ struct ContactSolver {
     base: SolverSettings,
     speed_rpm: f64,
     lubricated: bool,
+    film: FilmModel,
 }
 
 impl ContactSolver {
@@ -291,6 +327,8 @@ impl ContactSolver {
                     h0_m: sol.h0_m,
                     mu: (sol.friction_force_n / force_n).abs(),
                     h_c_m: sol.h_c_m,
+                    compliance_m_per_n: sol.compliance_m_per_n,
+                    squeeze_n_s_per_m: sol.squeeze_damping_n_s_per_m,
                     state: Some(sol.transient_state()),
                 },
             ))
@@ -303,6 +341,8 @@ impl ContactSolver {
                     h0_m: d.h0_m,
                     mu: 0.0,
                     h_c_m: 0.0,
+                    compliance_m_per_n: d.compliance_m_per_n,
+                    squeeze_n_s_per_m: 0.0,
                     state: None,
                 },
             ))
@@ -318,6 +358,15 @@ impl ContactSolver {
         s_m: f64,
         dt_s: f64,
     ) -> Result<Solved, EhlError> {
+        if let FilmModel::QuasiSteady { .. } = self.film {
+            // warm started from the pair's latest solution when the grid is the same
+            let warm = t
+                .pending
+                .as_ref()
+                .and_then(|p| p.state.clone())
+                .or_else(|| t.prev.clone());
+            return Ok(self.steady(&mut t.ws, warm.as_ref(), force_n, s_m)?.2);
+        }
         match (&t.prev, self.lubricated) {
             (Some(prev), true) => {
                 let c = self.contact.input(force_n, s_m, self.speed_rpm);
@@ -327,6 +376,8 @@ impl ContactSolver {
                     h0_m: sol.h0_m,
                     mu: (sol.friction_force_n / force_n).abs(),
                     h_c_m: sol.h_c_m,
+                    compliance_m_per_n: f64::NAN,
+                    squeeze_n_s_per_m: f64::NAN,
                     state: Some(state),
                 })
             }
@@ -404,7 +455,13 @@ pub fn check(
         base: solver_settings(cfg),
         speed_rpm: cfg.operating.pinion_speed_rpm,
         lubricated,
+        film: cs_settings.film,
     };
+    let damper = lubricated
+        && cs_settings.film
+            == (FilmModel::QuasiSteady {
+                squeeze_damper: true,
+            });
     let (f_min, f_max) = lookup.load_range_n();
     let mut cmesh = cs.mesh(
         cfg,
@@ -485,6 +542,7 @@ pub fn check(
                 mu: datum.mu,
                 h_c_m: datum.h_c_m,
                 h_up_m: if lubricated { datum.h_c_m } else { 0.0 },
+                damping_n_s_per_m: 0.0,
             };
             if let Some(old) = t.lin {
                 lin.f_lin_n = old.f_lin_n;
@@ -492,6 +550,7 @@ pub fn check(
                 lin.c_lin_m_per_n = old.c_lin_m_per_n;
                 lin.mu = old.mu;
                 lin.h_c_m = old.h_c_m;
+                lin.damping_n_s_per_m = old.damping_n_s_per_m;
             }
             t.lin = Some(lin);
             t.fresh = false;
@@ -560,6 +619,11 @@ pub fn check(
                     next.h0_lin_m = sol.h0_m;
                     next.mu = sol.mu;
                     next.h_c_m = sol.h_c_m;
+                    if damper {
+                        let ratio =
+                            sol.compliance_m_per_n / (lin.flex_m_per_n + sol.compliance_m_per_n);
+                        next.damping_n_s_per_m = sol.squeeze_n_s_per_m * ratio * ratio;
+                    }
                     t.lin = Some(next);
                     t.fresh = true;
                     t.pending = Some(sol);

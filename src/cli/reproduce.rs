@@ -1,0 +1,616 @@
+//! `tribogear reproduce`: the paper's study end to end into one folder: the maps (built if
+//! missing), the three contact models over the crack severities, the check mode on the
+//! most severe case, the figures 4b-9 and a markdown report that sets each finding of the
+//! paper next to what this program gets.
+
+use super::maps::load_or_build_map;
+use super::sweep::{run_cases, to_csv, Row};
+use super::{load_config, ConfigArg};
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use tribogear::analysis::indicators::Indicators;
+use tribogear::analysis::modes::natural_modes_from_config;
+use tribogear::analysis::spectrum::{amplitude_spectrum, Spectrum};
+use tribogear::config::{Config, ContactModel};
+use tribogear::dynamics::case::simulate;
+use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings};
+use tribogear::io::output::{write_check_h5, write_simulation_h5, Summary};
+use tribogear::plot::{self, data::read_sweep_csv, figures, SimRecord};
+use tribogear::stiffness::mesh::MeshStiffness;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Contact map (default: the config's default map, built if missing).
+    #[arg(long, value_name = "FILE")]
+    maps: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "reproduce")]
+    out: PathBuf,
+    /// Crack severities of the study (the last is the case of figures 6-8 and the check).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0,0.1,0.2,0.3,0.4,0.5,0.6,0.7"
+    )]
+    cracks: Vec<f64>,
+    /// Mesh cycles of the check-mode window (0 skips the check).
+    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    check_cycles: f64,
+}
+
+/// Paper values quoted by the report (section 4 of the paper).
+const PAPER_P2P_DDC_UM: f64 = 44.29;
+const PAPER_P2P_TDC_UM: f64 = 42.25;
+const PAPER_CLUSTER_BAND_HZ: (f64, f64) = (4800.0, 5800.0);
+
+#[derive(Serialize)]
+struct ModelRun {
+    model: String,
+    crack: f64,
+    dte: Indicators,
+    z_p: Indicators,
+    x_p: Indicators,
+    /// amplitudes of the first four mesh harmonics of the DTE (m)
+    mesh_harmonics_m: [f64; 4],
+    file: String,
+}
+
+#[derive(Serialize)]
+struct Cluster {
+    band_hz: (f64, f64),
+    peaks_hz: Vec<f64>,
+    median_spacing_hz: f64,
+    strongest_hz: f64,
+}
+
+#[derive(Serialize)]
+struct CheckSummary {
+    cycles: f64,
+    surrogate: Indicators,
+    coupled: Indicators,
+    diff: CheckDiff,
+    speedup: f64,
+    coupled_wall_s: f64,
+}
+
+#[derive(Serialize)]
+struct StudySummary {
+    config_hash: String,
+    git_commit: String,
+    map: String,
+    f_pinion_hz: f64,
+    f_mesh_hz: f64,
+    natural_frequencies_hz: Vec<f64>,
+    stiffness_healthy_mean_n_per_m: f64,
+    stiffness_cracked_min_n_per_m: f64,
+    runs: Vec<ModelRun>,
+    cluster: Option<Cluster>,
+    sweep: Vec<Row>,
+    check: Option<CheckSummary>,
+}
+
+fn model_name(m: ContactModel) -> String {
+    format!("{m:?}").to_lowercase()
+}
+
+/// Amplitude at the bin nearest `f_hz`.
+fn amplitude_at(s: &Spectrum, f_hz: f64) -> f64 {
+    let df = s.freq_hz.get(1).copied().unwrap_or(1.0);
+    let k = (f_hz / df).round() as usize;
+    s.amplitude.get(k).copied().unwrap_or(f64::NAN)
+}
+
+/// Spectrum of whole revolutions of `x` sampled at `dt_s`.
+fn revolution_spectrum(x: &[f64], dt_s: f64, f_pinion_hz: f64) -> Spectrum {
+    let per_rev = (1.0 / (f_pinion_hz * dt_s)).round() as usize;
+    let revs = (x.len() / per_rev.max(1)).max(1);
+    let n = (revs * per_rev).min(x.len());
+    amplitude_spectrum(&x[x.len() - n..], 1.0 / dt_s)
+}
+
+/// Local maxima of the spectrum inside `band` above 5 % of the band's largest, and the
+/// median spacing of neighbouring ones (the sideband spacing of a cluster).
+fn cluster(s: &Spectrum, band: (f64, f64)) -> Option<Cluster> {
+    let a = &s.amplitude;
+    let idx: Vec<usize> = (1..a.len() - 1)
+        .filter(|&k| s.freq_hz[k] >= band.0 && s.freq_hz[k] <= band.1)
+        .collect();
+    let top = idx.iter().map(|&k| a[k]).fold(0.0, f64::max);
+    if top <= 0.0 {
+        return None;
+    }
+    let peaks: Vec<usize> = idx
+        .iter()
+        .copied()
+        .filter(|&k| a[k] > a[k - 1] && a[k] >= a[k + 1] && a[k] >= 0.05 * top)
+        .collect();
+    let strongest = *peaks.iter().max_by(|&&i, &&j| a[i].total_cmp(&a[j]))?;
+    let mut gaps: Vec<f64> = peaks
+        .windows(2)
+        .map(|w| s.freq_hz[w[1]] - s.freq_hz[w[0]])
+        .collect();
+    gaps.sort_by(f64::total_cmp);
+    Some(Cluster {
+        band_hz: band,
+        peaks_hz: peaks.iter().map(|&k| s.freq_hz[k]).collect(),
+        median_spacing_hz: gaps.get(gaps.len() / 2).copied().unwrap_or(f64::NAN),
+        strongest_hz: s.freq_hz[strongest],
+    })
+}
+
+fn fig(out: &Path, name: &str, f: Result<plot::Figure, plot::PlotError>) -> Result<()> {
+    let f = f.with_context(|| format!("figure {name}"))?;
+    plot::figure(&f, &out.join("figures").join(name)).with_context(|| format!("drawing {name}"))?;
+    Ok(())
+}
+
+fn yes(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "**no**"
+    }
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let cfg = load_config(a.config.config.as_deref())?;
+    if a.cracks.is_empty() {
+        bail!("--cracks: give at least one crack severity");
+    }
+    let mut cracks = a.cracks.clone();
+    cracks.sort_by(f64::total_cmp);
+    let worst = *cracks.last().expect("non-empty");
+    let (map, map_path) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
+    let out = &a.out;
+    for d in ["data", "figures"] {
+        std::fs::create_dir_all(out.join(d))
+            .with_context(|| format!("creating {}", out.join(d).display()))?;
+    }
+    let hash = map.provenance.physics_hash.clone();
+    let fp = cfg.operating.pinion_speed_rpm / 60.0;
+    let z = cfg.gear.teeth_pinion;
+    let f_mesh = fp * z as f64;
+    let modes = natural_modes_from_config(&cfg)?;
+    let natural: Vec<f64> = modes
+        .modes
+        .iter()
+        .filter(|m| !m.rigid_body && m.mesh_energy_fraction > 0.01)
+        .map(|m| m.frequency_hz)
+        .collect();
+
+    // figure 4b: mesh stiffness
+    eprintln!("reproduce: mesh stiffness");
+    let healthy = MeshStiffness::from_config(&cfg, 0.0)?
+        .revolution(cfg.stiffness.samples_per_mesh)?
+        .stats();
+    let cracked = MeshStiffness::from_config(&cfg, worst)?
+        .revolution(cfg.stiffness.samples_per_mesh)?
+        .stats();
+    let stiff_cracks: Vec<f64> = {
+        let mut v = vec![0.0, worst / 2.0, worst];
+        v.dedup();
+        v
+    };
+    fig(
+        out,
+        "fig4b_mesh_stiffness",
+        figures::mesh_stiffness(&cfg, &stiff_cracks, Some(4.0), 64, None),
+    )?;
+
+    // figures 6-8: the three models at the worst crack, and TDC over the cracks for figure 5
+    eprintln!("reproduce: time series of the three models at crack {worst}");
+    let mut runs = Vec::new();
+    let mut records = Vec::new();
+    for m in [
+        ContactModel::Traditional,
+        ContactModel::Ddc,
+        ContactModel::Tdc,
+    ] {
+        let mut c = cfg.clone();
+        c.simulation.model = m;
+        c.crack.severity = worst;
+        let sim = simulate(&c, Some(&map), |_, _| {})?;
+        let file = out
+            .join("data")
+            .join(format!("run_{}_{worst}.h5", model_name(m)));
+        write_simulation_h5(&file, &c, &sim, &hash)?;
+        let s = Summary::of(&sim);
+        let spec = revolution_spectrum(&sim.record.dte, sim.settings.dt_s(), fp);
+        runs.push(ModelRun {
+            model: model_name(m),
+            crack: worst,
+            dte: s.dte,
+            z_p: s.z_p,
+            x_p: s.x_p,
+            mesh_harmonics_m: [1.0, 2.0, 3.0, 4.0].map(|k| amplitude_at(&spec, k * f_mesh)),
+            file: file.display().to_string(),
+        });
+        records.push(SimRecord::read(&file, "")?);
+    }
+    let labels: Vec<String> = runs.iter().map(|r| r.model.to_uppercase()).collect();
+    for sig in ["dte", "z_p", "x_p"] {
+        fig(
+            out,
+            &format!("fig6_timeseries_{sig}"),
+            figures::timeseries(&records[1..], &labels[1..], sig, Some(2.0), None),
+        )?;
+    }
+    for (r, name) in records.iter().zip(["traditional", "ddc", "tdc"]) {
+        let opts = figures::SpectrumOptions {
+            fmin_hz: 0.0,
+            fmax_hz: Some(4.0 * f_mesh.max(PAPER_CLUSTER_BAND_HZ.1 / 4.0)),
+            log: true,
+            natural_hz: natural.clone(),
+            title: Some(format!(
+                "DTE spectrum, {}, crack {worst}",
+                name.to_uppercase()
+            )),
+        };
+        fig(
+            out,
+            &format!("fig7_spectrum_{name}"),
+            figures::spectrum(r, "dte", &opts),
+        )?;
+    }
+    let tdc_spec = {
+        let r = &records[2];
+        let (x, _) = (r.signal("dte")?.data.clone(), ());
+        revolution_spectrum(&x, r.dt_s, fp)
+    };
+    let band = PAPER_CLUSTER_BAND_HZ;
+    let clus = cluster(&tdc_spec, band);
+    {
+        let opts = figures::SpectrumOptions {
+            fmin_hz: band.0,
+            fmax_hz: Some(band.1),
+            log: false,
+            natural_hz: natural.clone(),
+            title: Some(format!(
+                "DTE spectrum {:.1}-{:.1} kHz, TDC, crack {worst}",
+                band.0 / 1e3,
+                band.1 / 1e3
+            )),
+        };
+        fig(
+            out,
+            "fig8_cluster_tdc",
+            figures::spectrum(&records[2], "dte", &opts),
+        )?;
+    }
+    eprintln!("reproduce: film and friction along the path (figure 5)");
+    let film_cracks: Vec<f64> = stiff_cracks.clone();
+    fig(
+        out,
+        "fig5_film_map",
+        figures::film_from_map(&cfg, &map, &film_cracks, 1.0, None),
+    )?;
+    let mut film_runs = Vec::new();
+    for &c in &film_cracks {
+        let mut cc = cfg.clone();
+        cc.simulation.model = ContactModel::Tdc;
+        cc.crack.severity = c;
+        let file = out.join("data").join(format!("run_tdc_{c}.h5"));
+        if !file.exists() {
+            let sim = simulate(&cc, Some(&map), |_, _| {})?;
+            write_simulation_h5(&file, &cc, &sim, &hash)?;
+        }
+        film_runs.push(SimRecord::read(&file, "")?);
+    }
+    let film_labels: Vec<String> = film_cracks
+        .iter()
+        .map(|c| format!("crack {:.0} %", c * 100.0))
+        .collect();
+    fig(
+        out,
+        "fig5_film_runs",
+        figures::film_from_runs(&film_runs, &film_labels, None),
+    )?;
+
+    // figure 9: the indicator study
+    eprintln!("reproduce: indicator sweep");
+    let mut cases = Vec::new();
+    for m in [
+        ContactModel::Traditional,
+        ContactModel::Ddc,
+        ContactModel::Tdc,
+    ] {
+        for &c in &cracks {
+            cases.push((cases.len(), m, c, cfg.operating.pinion_speed_rpm));
+        }
+    }
+    let rows = run_cases(&cfg, Some(&map), &cases, None)?;
+    let csv = to_csv(&rows);
+    tribogear::io::write_atomic(&out.join("data").join("sweep.csv"), csv.as_bytes())?;
+    fig(
+        out,
+        "fig9_indicators",
+        figures::indicators(&read_sweep_csv(&csv)?, None),
+    )?;
+
+    // check mode on the worst case
+    let check_summary = if a.check_cycles > 0.0 {
+        eprintln!(
+            "reproduce: check mode ({} mesh cycles, fully coupled)",
+            a.check_cycles
+        );
+        let mut c = cfg.clone();
+        c.simulation.model = ContactModel::Tdc;
+        c.crack.severity = worst;
+        let settings = CheckSettings {
+            cycles: a.check_cycles,
+            ..CheckSettings::default()
+        };
+        let pb = indicatif::ProgressBar::new(0);
+        let res = check(&c, &map, &settings, |d, t| {
+            pb.set_length(t);
+            pb.set_position(d);
+        })?;
+        pb.finish_and_clear();
+        let file = out.join("data").join("check.h5");
+        write_check_h5(&file, &c, &res, &hash)?;
+        let per = |r: &tribogear::dynamics::coupled::WindowRun| r.wall_s / r.record.t.len() as f64;
+        let sur = SimRecord::read(&file, "surrogate")?;
+        let cou = SimRecord::read(&file, "coupled")?;
+        fig(
+            out,
+            "check_overlay_dte",
+            figures::overlay(&sur, &cou, ["surrogate", "coupled"], "dte", None, None),
+        )?;
+        Some(CheckSummary {
+            cycles: a.check_cycles,
+            surrogate: Indicators::of(&res.surrogate.record.dte),
+            coupled: Indicators::of(&res.coupled.record.dte),
+            diff: CheckDiff::of(&res.surrogate.record, &res.coupled.record),
+            speedup: per(&res.coupled) / per(&res.surrogate),
+            coupled_wall_s: res.coupled.wall_s,
+        })
+    } else {
+        None
+    };
+
+    let summary = StudySummary {
+        config_hash: cfg.hash_hex(),
+        git_commit: tribogear::provenance::GIT_COMMIT.into(),
+        map: map_path.display().to_string(),
+        f_pinion_hz: fp,
+        f_mesh_hz: f_mesh,
+        natural_frequencies_hz: natural,
+        stiffness_healthy_mean_n_per_m: healthy.mean,
+        stiffness_cracked_min_n_per_m: cracked.min,
+        runs,
+        cluster: clus,
+        sweep: rows,
+        check: check_summary,
+    };
+    tribogear::io::write_atomic(
+        &out.join("data").join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    let report = report(&cfg, &summary, worst);
+    tribogear::io::write_atomic(&out.join("report.md"), report.as_bytes())?;
+    println!("{}", out.join("report.md").display());
+    Ok(())
+}
+
+/// The markdown report: each finding of the paper next to this program's number.
+fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
+    let um = |x: f64| x * 1e6;
+    let run = |m: &str| s.runs.iter().find(|r| r.model == m).expect("all three run");
+    let (tra, ddc, tdc) = (run("traditional"), run("ddc"), run("tdc"));
+    let rows = |m: &str| -> Vec<&Row> { s.sweep.iter().filter(|r| r.model == m).collect() };
+    let rising = |m: &str, f: fn(&Row) -> f64| {
+        let r = rows(m);
+        r.len() > 1 && f(r[r.len() - 1]) > f(r[0])
+    };
+    let monotone = |m: &str, f: fn(&Row) -> f64| rows(m).windows(2).all(|w| f(w[1]) >= f(w[0]));
+    let mut o = String::new();
+    let _ = writeln!(o, "# tribogear: the paper's study reproduced\n");
+    let _ = writeln!(
+        o,
+        "Program {} (commit {}), config hash `{}`, map `{}`. Case: {} rpm, {} N m, crack \
+         severities {:?}; the figures are in `figures/`, the data in `data/` \
+         (`summary.json` holds every number below).\n",
+        env!("CARGO_PKG_VERSION"),
+        s.git_commit,
+        &s.config_hash[..12],
+        s.map,
+        cfg.operating.pinion_speed_rpm,
+        cfg.operating.pinion_torque_n_m,
+        s.sweep
+            .iter()
+            .filter(|r| r.model == "tdc")
+            .map(|r| r.crack)
+            .collect::<Vec<_>>()
+    );
+    let _ = writeln!(
+        o,
+        "| Paper (section 4) | Paper value | This program | Agrees |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|");
+    let _ = writeln!(
+        o,
+        "| DTE peak-to-peak, DDC, {:.0} % crack (fig. 6) | {PAPER_P2P_DDC_UM} um | {:.2} um | {:+.0} % |",
+        worst * 100.0,
+        um(ddc.dte.peak_to_peak),
+        (um(ddc.dte.peak_to_peak) / PAPER_P2P_DDC_UM - 1.0) * 100.0
+    );
+    let _ = writeln!(
+        o,
+        "| DTE peak-to-peak, TDC, {:.0} % crack (fig. 6) | {PAPER_P2P_TDC_UM} um | {:.2} um | {:+.0} % |",
+        worst * 100.0,
+        um(tdc.dte.peak_to_peak),
+        (um(tdc.dte.peak_to_peak) / PAPER_P2P_TDC_UM - 1.0) * 100.0
+    );
+    let _ = writeln!(
+        o,
+        "| TDC peak-to-peak below DDC's | 42.25 < 44.29 um | {:.2} vs {:.2} um | {} |",
+        um(tdc.dte.peak_to_peak),
+        um(ddc.dte.peak_to_peak),
+        yes(tdc.dte.peak_to_peak < ddc.dte.peak_to_peak)
+    );
+    let _ = writeln!(
+        o,
+        "| TDC waveform shifted down against DDC (film reduces the backlash) | qualitative | mean DTE {:.3} vs {:.3} um | {} |",
+        um(tdc.dte.mean),
+        um(ddc.dte.mean),
+        yes(tdc.dte.mean < ddc.dte.mean)
+    );
+    let harm = (0..4).all(|k| tdc.mesh_harmonics_m[k] < ddc.mesh_harmonics_m[k]);
+    let _ = writeln!(
+        o,
+        "| First four mesh harmonics of the DTE smaller with lubrication (conclusion 2) | qualitative | TDC/DDC {} | {} |",
+        (0..4)
+            .map(|k| format!("{:.3}", tdc.mesh_harmonics_m[k] / ddc.mesh_harmonics_m[k]))
+            .collect::<Vec<_>>()
+            .join(", "),
+        yes(harm)
+    );
+    match &s.cluster {
+        Some(c) => {
+            let _ = writeln!(
+                o,
+                "| Frequency cluster in {:.1}-{:.1} kHz with sidebands at the pinion rate (figs. 7-8) | {:.0} Hz spacing | {} peaks, strongest {:.0} Hz, median spacing {:.1} Hz | {} |",
+                c.band_hz.0 / 1e3,
+                c.band_hz.1 / 1e3,
+                s.f_pinion_hz,
+                c.peaks_hz.len(),
+                c.strongest_hz,
+                c.median_spacing_hz,
+                yes((c.median_spacing_hz - s.f_pinion_hz).abs() < 0.05 * s.f_pinion_hz)
+            );
+        }
+        None => {
+            let _ = writeln!(
+                o,
+                "| Frequency cluster in 4.8-5.8 kHz (figs. 7-8) | present | no peak in the band | **no** |"
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "| Natural frequencies of the linearised model (`tribogear modes`) | clusters near resonances | {} Hz | see fig. 7 |",
+        s.natural_frequencies_hz
+            .iter()
+            .map(|f| format!("{f:.0}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for m in ["ddc", "tdc"] {
+        let _ = writeln!(
+            o,
+            "| RMS and kurtosis of the DTE rise with the crack, {} (fig. 9a) | rising | RMS {:.3} -> {:.3} um, kurtosis {:.3} -> {:.3}; monotone: {} / {} | {} |",
+            m.to_uppercase(),
+            um(rows(m)[0].dte_rms),
+            um(rows(m).last().expect("rows").dte_rms),
+            rows(m)[0].dte_kurtosis,
+            rows(m).last().expect("rows").dte_kurtosis,
+            monotone(m, |r| r.dte_rms),
+            monotone(m, |r| r.dte_kurtosis),
+            yes(rising(m, |r| r.dte_rms) && rising(m, |r| r.dte_kurtosis))
+        );
+    }
+    let last = |m: &str| *rows(m).last().expect("rows");
+    let (d, t) = (last("ddc"), last("tdc"));
+    let _ = writeln!(
+        o,
+        "| Lubrication lowers the DTE and z_p indicators slightly (figs. 9a, 9c), {:.0} % crack | TDC < DDC | DTE RMS {:.3} vs {:.3} um, z_p RMS {:.3} vs {:.3} um | {} |",
+        worst * 100.0,
+        um(t.dte_rms),
+        um(d.dte_rms),
+        um(t.z_p_rms),
+        um(d.z_p_rms),
+        yes(t.dte_rms < d.dte_rms && t.z_p_rms < d.z_p_rms)
+    );
+    let _ = writeln!(
+        o,
+        "| Off-line-of-action indicators higher with lubrication (fig. 9b, abstract) | TDC > DDC | x_p RMS {:.4} vs {:.4} um, kurtosis {:.3} vs {:.3} | {} |",
+        um(t.x_p_rms),
+        um(d.x_p_rms),
+        t.x_p_kurtosis,
+        d.x_p_kurtosis,
+        yes(t.x_p_rms > d.x_p_rms && t.x_p_kurtosis > d.x_p_kurtosis)
+    );
+    let _ = writeln!(
+        o,
+        "| x_p indicators rise with the crack, TDC (fig. 9b) | rising | RMS {:.4} -> {:.4} um, kurtosis {:.3} -> {:.3} | {} |",
+        um(rows("tdc")[0].x_p_rms),
+        um(t.x_p_rms),
+        rows("tdc")[0].x_p_kurtosis,
+        t.x_p_kurtosis,
+        yes(rising("tdc", |r| r.x_p_rms) && rising("tdc", |r| r.x_p_kurtosis))
+    );
+    let _ = writeln!(
+        o,
+        "| z_p indicators smaller than the DTE's (bearings stiffer than the mesh) | z_p < DTE | RMS {:.3} vs {:.3} um | {} |",
+        um(t.z_p_rms),
+        um(t.dte_rms),
+        yes(t.z_p_rms < t.dte_rms)
+    );
+    let _ = writeln!(
+        o,
+        "| Traditional model (static-load contact stiffness), {:.0} % crack | not given | DTE p2p {:.2} um | - |",
+        worst * 100.0,
+        um(tra.dte.peak_to_peak)
+    );
+    let _ = writeln!(
+        o,
+        "\nMesh stiffness (fig. 4b): healthy mean {:.4e} N/m, minimum with the {:.0} % crack {:.4e} N/m.\n",
+        s.stiffness_healthy_mean_n_per_m,
+        worst * 100.0,
+        s.stiffness_cracked_min_n_per_m
+    );
+    if let Some(c) = &s.check {
+        let _ = writeln!(o, "## Surrogate against the fully coupled model\n");
+        let _ = writeln!(
+            o,
+            "Check mode on the TDC case at {:.0} % crack over {} mesh cycles (the coupled run \
+             solves the transient EHL problem of every pair in every step): DTE RMS {:.4} vs \
+             {:.4} um ({:.2} %), peak-to-peak {:.3} vs {:.3} um ({:.2} %), kurtosis {:.4} vs \
+             {:.4} ({:.2} %), largest pointwise DTE gap {:.2} % of the peak-to-peak; \
+             speedup {:.0} (coupled {:.1} s). Targets: RMS and peak-to-peak within 1 %, \
+             kurtosis within 2 %: {}.\n",
+            worst * 100.0,
+            c.cycles,
+            um(c.surrogate.rms),
+            um(c.coupled.rms),
+            c.diff.dte_rms_rel * 100.0,
+            um(c.surrogate.peak_to_peak),
+            um(c.coupled.peak_to_peak),
+            c.diff.dte_peak_to_peak_rel * 100.0,
+            c.surrogate.kurtosis,
+            c.coupled.kurtosis,
+            c.diff.dte_kurtosis_rel * 100.0,
+            c.diff.dte_max_abs_over_p2p * 100.0,
+            c.speedup,
+            c.coupled_wall_s,
+            if c.diff.dte_rms_rel <= 0.01
+                && c.diff.dte_peak_to_peak_rel <= 0.01
+                && c.diff.dte_kurtosis_rel <= 0.02
+            {
+                "met"
+            } else {
+                "**not met**"
+            }
+        );
+    }
+    let _ = writeln!(o, "## Where and why the numbers differ from the paper\n");
+    let _ = writeln!(
+        o,
+        "- The paper does not give the torque, the bores, the bearing stiffness, the damping or \
+         the gear inertia; `configs/paper.toml` documents each assumption (500 N m, bearing \
+         stiffness 1.5e9 N/m, damping ratios, J_g chosen from the modes). The DTE level and \
+         peak-to-peak scale with the torque and the damping, so the absolute values are not \
+         expected to match; the orderings and trends are the comparable findings.\n\
+         - The crack-severity reference (through-thickness), the limit line and the crack's \
+         effect on the fillet foundation follow documented constructions where the paper's \
+         exact forms could not be retrieved (see the stiffness issue).\n\
+         - The TDC model here uses the EHL maps at the dynamic tooth force; the check-mode \
+         section above quantifies how far that surrogate is from solving the transient EHL \
+         problem in every step."
+    );
+    o
+}
