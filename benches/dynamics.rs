@@ -1,26 +1,53 @@
 //! Criterion benchmark of the time loop: one Newmark step and one revolution of the paper
-//! case (2400 rpm, 128 steps per mesh period) with the traditional Hertz contact. Baseline in
-//! the same run: one evaluation of the mesh law (the contact work inside a Newton iteration).
+//! case (2400 rpm, 128 steps per mesh period) with the traditional Hertz contact and with the
+//! TDC map law (the paper map `maps/paper-<hash>.h5`, read from the file when present, else
+//! built in memory, a few minutes). Baselines in the same run: one evaluation of the Hertz mesh
+//! law (the contact work inside a Newton iteration) and the Hertz step and revolution, so the
+//! TDC figures can be read as ratios that do not depend on the machine's load.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use tribogear::config::Config;
 use tribogear::dynamics::laws::{
-    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, StiffnessTable,
+    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable,
 };
 use tribogear::dynamics::run::{run, static_start, RunSettings};
 use tribogear::dynamics::{GearMesh, MeshLaw, Newmark};
 use tribogear::geometry::rpm_to_rad_s;
+use tribogear::maps::store::{physics_hash, ContactMap};
+use tribogear::maps::MapLookup;
 use tribogear::stiffness::mesh::MeshStiffness;
+
+/// The paper map: the default map file if it is there and matches, else built in memory.
+fn paper_map(cfg: &Config) -> ContactMap {
+    let path =
+        std::path::PathBuf::from("maps").join(format!("paper-{}.h5", &physics_hash(cfg)[..12]));
+    if let Ok(map) = ContactMap::read(&path) {
+        if map.check_physics(cfg, "").is_ok() && map.require_complete().is_ok() {
+            return map;
+        }
+    }
+    eprintln!(
+        "{} missing: building the paper map in memory",
+        path.display()
+    );
+    ContactMap::build_in_memory(cfg, None).unwrap()
+}
 
 fn bench(c: &mut Criterion) {
     let cfg = Config::paper();
     let model = MeshStiffness::from_config(&cfg, 0.7).unwrap();
-    let k_mean = model.revolution(64).unwrap().stats().mean;
+    let k_mean = MeshStiffness::from_config(&cfg, 0.0)
+        .unwrap()
+        .revolution(64)
+        .unwrap()
+        .stats()
+        .mean;
     let pair = model.pair.clone();
     let plant = plant_from_config(&cfg, &pair, k_mean);
+    let table = StiffnessTable::new(&model, 2049).unwrap();
     let law = HertzLaw {
-        table: StiffnessTable::new(&model, 1025).unwrap(),
+        table: table.clone(),
         hertz_n_per_m: model.hertz_n_per_m,
         mu: 0.07,
     };
@@ -35,6 +62,7 @@ fn bench(c: &mut Criterion) {
         revolutions: 1.0,
     };
     let start = static_start(&plant, k_mean, cfg.gear.backlash_m);
+    let map = paper_map(&cfg);
     let mut g = c.benchmark_group("dynamics");
     g.sample_size(20);
     mesh.prepare(0.0).unwrap();
@@ -49,6 +77,20 @@ fn bench(c: &mut Criterion) {
         b.iter(|| nm.step(&plant, &mut mesh, &mut st).unwrap())
     });
     g.bench_function("revolution_5376_steps_hertz", |b| {
+        b.iter(|| run(&plant, &mut mesh, &settings, start, |_, _| {}).unwrap())
+    });
+    let tdc = MapLaw::new(
+        MapLookup::new(&map, 2400.0, true, cfg.maps.clamp).unwrap(),
+        table,
+        None,
+    );
+    let mut mesh = GearMesh::new(pair.clone(), tdc, omega, cfg.gear.backlash_m, cm, Some(0));
+    let mut st = start;
+    nm.initial_acceleration(&plant, &mut mesh, &mut st).unwrap();
+    g.bench_function("newmark_step_tdc", |b| {
+        b.iter(|| nm.step(&plant, &mut mesh, &mut st).unwrap())
+    });
+    g.bench_function("revolution_5376_steps_tdc", |b| {
         b.iter(|| run(&plant, &mut mesh, &settings, start, |_, _| {}).unwrap())
     });
     g.finish();

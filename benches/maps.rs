@@ -1,6 +1,7 @@
 //! Criterion benchmark of the map lookup (the hot path of the fast stage) and of a Newmark
-//! step with the TDC map law, on the paper map (built in memory first, ~20 s). Baseline in the
-//! same run: the h0-only lookup of the cheap multi-quantity path.
+//! step with the TDC map law, on the paper map (the default map file `maps/paper-<hash>.h5` when
+//! present, else built in memory, a few minutes). Baseline in the same run: the h0-only lookup
+//! of the cheap multi-quantity path.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -11,14 +12,30 @@ use tribogear::dynamics::laws::{
 use tribogear::dynamics::run::static_start;
 use tribogear::dynamics::{GearMesh, Newmark};
 use tribogear::geometry::rpm_to_rad_s;
-use tribogear::maps::lookup::H0;
-use tribogear::maps::store::ContactMap;
+use tribogear::maps::lookup::{H0, H_C, MU, SQUEEZE};
+use tribogear::maps::store::{physics_hash, ContactMap};
 use tribogear::maps::MapLookup;
 use tribogear::stiffness::mesh::MeshStiffness;
 
+/// The paper map: the default map file if it is there and matches, else built in memory.
+fn paper_map(cfg: &Config) -> ContactMap {
+    let path =
+        std::path::PathBuf::from("maps").join(format!("paper-{}.h5", &physics_hash(cfg)[..12]));
+    if let Ok(map) = ContactMap::read(&path) {
+        if map.check_physics(cfg, "").is_ok() && map.require_complete().is_ok() {
+            return map;
+        }
+    }
+    eprintln!(
+        "{} missing: building the paper map in memory",
+        path.display()
+    );
+    ContactMap::build_in_memory(cfg, None).unwrap()
+}
+
 fn bench(c: &mut Criterion) {
     let cfg = Config::paper();
-    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let map = paper_map(&cfg);
     let lookup = MapLookup::new(&map, 2400.0, true, true).unwrap();
     let mut g = c.benchmark_group("maps");
     g.sample_size(20);
@@ -60,6 +77,12 @@ fn bench(c: &mut Criterion) {
     nm.initial_acceleration(&plant, &mut mesh, &mut st).unwrap();
     g.bench_function("newmark_step_tdc", |b| {
         b.iter(|| nm.step(&plant, &mut mesh, &mut st).unwrap())
+    });
+    g.bench_function("lookup_friction_film_mu_h_c", |b| {
+        b.iter(|| lookup.some(black_box(6543.0), black_box(0.01795), [MU, H_C]))
+    });
+    g.bench_function("lookup_damping_h0_squeeze", |b| {
+        b.iter(|| lookup.some(black_box(6543.0), black_box(0.01795), [H0, SQUEEZE]))
     });
     g.finish();
 }

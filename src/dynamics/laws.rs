@@ -182,66 +182,85 @@ pub struct MapLaw {
     pub table: StiffnessTable,
     /// Constant friction coefficient (DDC); `None` uses the lubricated map's mu (TDC).
     pub coulomb_mu: Option<f64>,
-    /// Inverse laws F(delta) at every map position node, for the healthy (index 0) and the
-    /// cracked (1) tooth: built once, so the time loop only interpolates.
-    inverse: [Vec<InverseLaw>; 2],
+    /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
+    /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
+    inverse: InverseLaws,
     /// eq. 2's h_c^max at every position node (m).
     h_c_max: Vec<f64>,
+    /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
+    f_max: f64,
+    clamps: bool,
     /// (s, F, h_c) of the last friction evaluation, reused by `film` for the same pair.
     last: std::cell::Cell<(f64, f64, f64)>,
 }
 
-/// F(delta) of one tooth pair at one position node: node 0 is F = 0, node j >= 1 the load
-/// node j - 1 with delta_j = F_j / k_li + a(F_j) and slope k_e,j = 1/(1/k_li + da/dF).
+/// F(delta) of every tooth pair law, one law per (tooth, position node), in flat arrays.
+/// Law `l` has the nodes `delta[l * stride ..][..stride]`: node 0 is F = 0, node j >= 1 the
+/// load node j - 1 with delta_j = F_j / k_li + a(F_j) and slope k_e,j = 1/(1/k_li + da/dF),
+/// and a last entry +inf. Cell j (between nodes j and j + 1) holds the cubic Hermite
+/// interpolant with the exact slopes in power form of x = delta - delta_j, so an evaluation
+/// is two Horner polynomials and no division: cell 0 is the exactly linear ramp below the
+/// smallest load, the last cell the linear continuation past the largest.
 #[derive(Debug, Clone)]
-struct InverseLaw {
+struct InverseLaws {
+    stride: usize,
     delta: Vec<f64>,
-    force: Vec<f64>,
-    k_e: Vec<f64>,
-    /// Cell of the previous evaluation: successive calls (Newton iterates, neighbouring
-    /// steps) land in the same or the next cell, so the search is usually O(1).
-    hint: std::cell::Cell<usize>,
+    coef: Vec<[f64; 4]>,
+    /// Cell of the previous evaluation per law: successive calls (Newton iterates,
+    /// neighbouring steps) land in the same or the next cell, so the search is usually O(1).
+    hint: Vec<std::cell::Cell<u32>>,
 }
 
-impl InverseLaw {
-    /// F and dF/d delta at `delta_m` >= 0 (cubic Hermite with the exact slopes; exactly
-    /// linear on the ramp below the smallest load; linear continuation past the largest).
-    #[inline]
-    fn eval(&self, delta_m: f64) -> (f64, f64) {
-        let n = self.delta.len();
-        if delta_m >= self.delta[n - 1] {
-            return (
-                self.force[n - 1] + self.k_e[n - 1] * (delta_m - self.delta[n - 1]),
-                self.k_e[n - 1],
-            );
+impl InverseLaws {
+    /// Append the law with nodes (delta, force, k_e), delta[0] = force[0] = 0.
+    fn push(&mut self, delta: &[f64], force: &[f64], k_e: &[f64]) {
+        let n = delta.len();
+        debug_assert!(n + 1 == self.stride && force.len() == n && k_e.len() == n);
+        self.delta.extend_from_slice(delta);
+        self.delta.push(f64::INFINITY);
+        self.coef.push([0.0, k_e[0], 0.0, 0.0]);
+        for j in 1..n - 1 {
+            let h = delta[j + 1] - delta[j];
+            let (a, b) = (force[j], force[j + 1]);
+            let (ka, kb) = (k_e[j], k_e[j + 1]);
+            // Hermite basis in t = x / h with end slopes ka h, kb h, expanded in powers of x
+            let c2 = (3.0 * (b - a) / h - 2.0 * ka - kb) / h;
+            let c3 = (2.0 * (a - b) / h + ka + kb) / (h * h);
+            self.coef.push([a, ka, c2, c3]);
         }
-        let h0 = self.hint.get().min(n - 2);
-        let j = if self.delta[h0] <= delta_m && delta_m < self.delta[h0 + 1] {
+        self.coef.push([force[n - 1], k_e[n - 1], 0.0, 0.0]);
+        self.coef.push([0.0; 4]); // the +inf entry's cell, never used
+        self.hint.push(std::cell::Cell::new(0));
+    }
+
+    /// F and dF/d delta of law `l` at `delta_m` >= 0.
+    #[inline(always)]
+    fn eval(&self, l: usize, delta_m: f64) -> (f64, f64) {
+        let base = l * self.stride;
+        let d = &self.delta[base..base + self.stride];
+        let hint = &self.hint[l];
+        let h0 = hint.get() as usize;
+        let j = if d[h0] <= delta_m && delta_m < d[h0 + 1] {
             h0
-        } else if h0 + 2 < n && self.delta[h0 + 1] <= delta_m && delta_m < self.delta[h0 + 2] {
+        } else if h0 + 2 < d.len() && d[h0 + 1] <= delta_m && delta_m < d[h0 + 2] {
             h0 + 1
         } else {
-            self.delta.partition_point(|&d| d <= delta_m).max(1) - 1
+            let j = d.partition_point(|&x| x <= delta_m).max(1) - 1;
+            j.min(d.len() - 2)
         };
-        self.hint.set(j);
-        if j == 0 {
-            return (self.k_e[0] * delta_m, self.k_e[0]);
-        }
-        let h = self.delta[j + 1] - self.delta[j];
-        let t = (delta_m - self.delta[j]) / h;
-        let (a, b) = (self.force[j], self.force[j + 1]);
-        let (ma, mb) = (self.k_e[j] * h, self.k_e[j + 1] * h);
-        let (t2, t3) = (t * t, t * t * t);
-        let f = (2.0 * t3 - 3.0 * t2 + 1.0) * a
-            + (t3 - 2.0 * t2 + t) * ma
-            + (-2.0 * t3 + 3.0 * t2) * b
-            + (t3 - t2) * mb;
-        let d = ((6.0 * t2 - 6.0 * t) * a
-            + (3.0 * t2 - 4.0 * t + 1.0) * ma
-            + (-6.0 * t2 + 6.0 * t) * b
-            + (3.0 * t2 - 2.0 * t) * mb)
-            / h;
-        (f, d)
+        hint.set(j as u32);
+        let [c0, c1, c2, c3] = self.coef[base + j];
+        let x = delta_m - d[j];
+        (
+            c0 + x * (c1 + x * (c2 + x * c3)),
+            c1 + x * (2.0 * c2 + x * (3.0 * c3)),
+        )
+    }
+
+    /// The ramp slope k_e,0 of law `l`.
+    #[inline(always)]
+    fn ramp_slope(&self, l: usize) -> f64 {
+        self.coef[l * self.stride][1]
     }
 }
 
@@ -254,31 +273,35 @@ impl MapLaw {
     ) -> Self {
         use crate::maps::lookup::{H0, H_C};
         let nl = lookup.load_nodes();
-        let mut inverse: [Vec<InverseLaw>; 2] = [Vec::new(), Vec::new()];
-        let mut h_c_max = Vec::new();
-        for (k, &s) in lookup.positions_m().iter().enumerate() {
-            let (f_min, h0_min, _) = lookup.node(k, 0, H0);
-            // ramp compliance below the smallest load: the stiffest tabulated one
-            let c_ramp = lookup.node(k, nl - 1, H0).2;
-            h_c_max.push(lookup.node(k, 0, H_C).1);
-            for (c, inv) in inverse.iter_mut().enumerate() {
+        let np = lookup.positions_m().len();
+        let mut inverse = InverseLaws {
+            stride: nl + 2,
+            delta: Vec::with_capacity(2 * np * (nl + 2)),
+            coef: Vec::with_capacity(2 * np * (nl + 2)),
+            hint: Vec::with_capacity(2 * np),
+        };
+        let h_c_max: Vec<f64> = (0..np).map(|k| lookup.node(k, 0, H_C).1).collect();
+        for c in 0..2 {
+            for (k, &s) in lookup.positions_m().iter().enumerate() {
+                let (f_min, h0_min, _) = lookup.node(k, 0, H0);
+                // ramp compliance below the smallest load: the stiffest tabulated one
+                let c_ramp = lookup.node(k, nl - 1, H0).2;
                 let k_li = table.k_li_n_per_m(s, c == 1);
-                let mut law = InverseLaw {
-                    delta: vec![0.0],
-                    force: vec![0.0],
-                    k_e: vec![1.0 / (1.0 / k_li + c_ramp)],
-                    hint: std::cell::Cell::new(0),
-                };
+                let mut delta = vec![0.0];
+                let mut force = vec![0.0];
+                let mut k_e = vec![1.0 / (1.0 / k_li + c_ramp)];
                 for j in 0..nl {
                     let (f, h0, dh0) = lookup.node(k, j, H0);
-                    law.delta.push(f / k_li + h0 - h0_min + f_min * c_ramp);
-                    law.force.push(f);
-                    law.k_e.push(1.0 / (1.0 / k_li + dh0));
+                    delta.push(f / k_li + h0 - h0_min + f_min * c_ramp);
+                    force.push(f);
+                    k_e.push(1.0 / (1.0 / k_li + dh0));
                 }
-                inv.push(law);
+                inverse.push(&delta, &force, &k_e);
             }
         }
         Self {
+            f_max: lookup.load_range_n().1,
+            clamps: lookup.clamps(),
             lookup,
             table,
             coulomb_mu,
@@ -294,21 +317,20 @@ impl PairLaw for MapLaw {
     #[inline]
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
         let (k, w) = self.lookup.position_cell(s_m);
-        let inv = &self.inverse[cracked as usize];
+        let l = cracked as usize * self.h_c_max.len() + k;
+        let inv = &self.inverse;
         if delta_m <= 0.0 {
-            let ke = inv[k].k_e[0] + w * (inv[k + 1].k_e[0] - inv[k].k_e[0]);
-            return Ok((0.0, ke));
+            let (k0, k1) = (inv.ramp_slope(l), inv.ramp_slope(l + 1));
+            return Ok((0.0, k0 + w * (k1 - k0)));
         }
-        let (f0, d0) = inv[k].eval(delta_m);
-        let (f1, d1) = inv[k + 1].eval(delta_m);
+        let (f0, d0) = inv.eval(l, delta_m);
+        let (f1, d1) = inv.eval(l + 1, delta_m);
         let f = f0 + w * (f1 - f0);
-        if !self.lookup.clamps() {
-            let fmax = self.lookup.load_range_n().1;
-            if f > fmax * (1.0 + 1e-12) {
-                return Err(format!(
-                    "tooth load {f:e} N above the map's {fmax:e} N (maps.clamp = false)"
-                ));
-            }
+        if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
+            return Err(format!(
+                "tooth load {f:e} N above the map's {:e} N (maps.clamp = false)",
+                self.f_max
+            ));
         }
         Ok((f, d0 + w * (d1 - d0)))
     }

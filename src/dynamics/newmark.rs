@@ -84,6 +84,10 @@ pub struct Newmark {
     pub dt: f64,
     /// Inverse of the diagonal effective stiffness K + M/(beta dt^2) + gamma C/(beta dt).
     d_inv: [f64; NDOF],
+    /// a_i d_inv_i (the plant's mesh direction a scaled by D^-1).
+    a_d: [f64; NDOF],
+    /// a . D^-1 a.
+    a_da: f64,
     /// Newton tolerance on eps_d (m).
     pub tol_m: f64,
     /// Newton iteration cap.
@@ -103,9 +107,17 @@ impl Newmark {
             *d = 1.0
                 / (plant.k[i] + plant.m[i] / (BETA * dt * dt) + GAMMA * plant.c[i] / (BETA * dt));
         }
+        let mut a_d = [0.0; NDOF];
+        let mut g_a = [0.0; NDOF];
+        for i in 0..NDOF {
+            a_d[i] = plant.a[i] * d_inv[i];
+            g_a[i] = d_inv[i] * plant.a[i];
+        }
         Self {
             dt,
             d_inv,
+            a_d,
+            a_da: dot(&plant.a, &g_a),
             tol_m: 1e-13,
             max_iter: 100,
         }
@@ -174,18 +186,22 @@ impl Newmark {
             message: m,
         })?;
         let a = &plant.a;
-        let mut g_r = [0.0; NDOF];
-        let mut g_a = [0.0; NDOF];
+        // eps_free = a . D^-1 r (a . D^-1 a is a constant of the plant)
+        let mut eps_free = 0.0;
         for i in 0..NDOF {
-            g_r[i] = self.d_inv[i] * r[i];
-            g_a[i] = self.d_inv[i] * a[i];
+            eps_free += a[i] * (self.d_inv[i] * r[i]);
         }
-        let eps_free = dot(a, &g_r);
-        let a_da = dot(a, &g_a);
-        let b = plant.friction_directions(law);
-        let (b1, b2) = b;
-        let a_db1: f64 = (0..NDOF).map(|i| a[i] * self.d_inv[i] * b1[i]).sum();
-        let a_db2: f64 = (0..NDOF).map(|i| a[i] * self.d_inv[i] * b2[i]).sum();
+        let a_da = self.a_da;
+        // a . D^-1 b_j with the friction directions b_j = [-rho_p, rho_g, 0, 0, 1, -1]
+        let arms = law.arms();
+        let a_db = |(rp, rg): (f64, f64)| {
+            if rp == 0.0 && rg == 0.0 {
+                0.0
+            } else {
+                self.a_d[0] * -rp + self.a_d[1] * rg + self.a_d[4] - self.a_d[5]
+            }
+        };
+        let (a_db1, a_db2) = (a_db(arms[0]), a_db(arms[1]));
         let eps_hat = dot(a, &q_hat);
         let epsdot_hat = dot(a, &v_hat);
         // Newton on R(eps) = eps - eps_free + a_da Phi - a_db1 Ff1 - a_db2 Ff2 = 0, safeguarded
@@ -249,6 +265,7 @@ impl Newmark {
             }
         };
         // Recover q from the converged forces.
+        let b = plant.friction_directions(law);
         let f = plant.generalized_force(&ev, &b);
         for i in 0..NDOF {
             let q = self.d_inv[i] * (r[i] + f[i]);

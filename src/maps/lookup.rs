@@ -60,6 +60,15 @@ pub struct MapLookup {
     values: Vec<[f64; NQ]>,
     /// d value / du at the nodes, same layout.
     slopes: Vec<[f64; NQ]>,
+    /// The load-column Hermite cubics in power form of t: coef[(k * (nl - 1) + j) * NQ + q]
+    /// = [c0, c1, c2, c3] with value c0 + c1 t + c2 t^2 + c3 t^3 on load cell j of position
+    /// node k (the time loop's path evaluates them by Horner, no division).
+    coef: Vec<[f64; 4]>,
+    /// 1 / (u[j + 1] - u[j]) per load cell.
+    inv_h: Vec<f64>,
+    /// u[0] and the mean cells per unit u, for the first guess of the load cell.
+    u0: f64,
+    cells_per_u: f64,
     clamp: bool,
     /// Whether this is the lubricated map.
     pub lubricated: bool,
@@ -179,8 +188,31 @@ impl MapLookup {
             }
         }
         let range = (u[0].exp(), u[u.len() - 1].exp());
+        let inv_h: Vec<f64> = u.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
+        let mut coef = Vec::with_capacity(np * (nl - 1) * NQ);
+        for k in 0..np {
+            for j in 0..nl - 1 {
+                let h = u[j + 1] - u[j];
+                let (va, vb) = (&values[k * nl + j], &values[k * nl + j + 1]);
+                let (sa, sb) = (&slopes[k * nl + j], &slopes[k * nl + j + 1]);
+                for q in 0..NQ {
+                    let (a, b) = (va[q], vb[q]);
+                    let (ma, mb) = (sa[q] * h, sb[q] * h);
+                    coef.push([
+                        a,
+                        ma,
+                        3.0 * (b - a) - 2.0 * ma - mb,
+                        2.0 * (a - b) + ma + mb,
+                    ]);
+                }
+            }
+        }
         Ok(Self {
             range,
+            coef,
+            inv_h,
+            u0: u[0],
+            cells_per_u: (nl - 1) as f64 / (u[nl - 1] - u[0]),
             cell_memo: std::cell::Cell::new([(f64::NAN, 0, 0.0); 2]),
             u,
             s: g.positions_m.clone(),
@@ -345,9 +377,24 @@ impl MapLookup {
         (k, w)
     }
 
+    /// Load cell j of u = ln F, the same as `cell(&self.u, u)`: a first guess from the
+    /// (geometric) load axis, corrected by walking to the cell that holds u.
+    #[inline(always)]
+    fn load_cell(&self, u: f64) -> usize {
+        let last = self.u.len() - 2;
+        let mut j = (((u - self.u0) * self.cells_per_u).max(0.0) as usize).min(last);
+        while j > 0 && self.u[j] > u {
+            j -= 1;
+        }
+        while j < last && self.u[j + 1] <= u {
+            j += 1;
+        }
+        j
+    }
+
     /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE) at (`force_n`, `s_m`),
     /// both clamped to the map (h0 continues linearly in load with its edge slope): the
-    /// time loop's cheap path, one logarithm and two Hermite cubics per quantity. Range
+    /// time loop's cheap path, one logarithm and two Horner cubics per quantity. Range
     /// checks are the caller's ([`Self::sample`] does them).
     #[inline]
     pub fn some<const N: usize>(&self, force_n: f64, s_m: f64, qs: [usize; N]) -> [(f64, f64); N] {
@@ -355,14 +402,25 @@ impl MapLookup {
         let (fmin, fmax) = self.range;
         let fc = force_n.clamp(fmin, fmax);
         let u = fc.ln();
-        let j = cell(&self.u, u);
-        let h = self.u[j + 1] - self.u[j];
-        let t = ((u - self.u[j]) / h).clamp(0.0, 1.0);
+        let j = self.load_cell(u);
+        let inv_h = self.inv_h[j];
+        let t = ((u - self.u[j]) * inv_h).clamp(0.0, 1.0);
+        // d/dF = (d/dt) / (h F)
+        let scale = inv_h / fc;
+        let nc = self.u.len() - 1;
+        let c0 = &self.coef[(k * nc + j) * NQ..][..NQ];
+        let c1 = &self.coef[((k + 1) * nc + j) * NQ..][..NQ];
         let mut out = [(0.0, 0.0); N];
         for (o, &q) in out.iter_mut().zip(qs.iter()) {
-            let (v0, d0) = self.column(k, j, t, h, q);
-            let (v1, d1) = self.column(k + 1, j, t, h, q);
-            let d = (d0 + ws * (d1 - d0)) / fc;
+            let horner = |c: &[f64; 4]| {
+                (
+                    c[0] + t * (c[1] + t * (c[2] + t * c[3])),
+                    c[1] + t * (2.0 * c[2] + t * (3.0 * c[3])),
+                )
+            };
+            let (v0, d0) = horner(&c0[q]);
+            let (v1, d1) = horner(&c1[q]);
+            let d = (d0 + ws * (d1 - d0)) * scale;
             let mut v = v0 + ws * (v1 - v0);
             if q == H0 {
                 v += d * (force_n - fc);
