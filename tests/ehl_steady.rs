@@ -253,8 +253,9 @@ fn grid_convergence_hc_hmin_mu() {
     }
 }
 
-/// Ree-Eyring (eq. 17 with the Eyring stress) gives lower friction than Newtonian at high slip;
-/// tau0 -> infinity reproduces the Newtonian solution (exactly for tau0 = inf).
+/// Ree-Eyring (exact generalized Reynolds and eq. 17 stress, src/ehl/rheology.rs) gives lower
+/// friction than Newtonian at high slip; tau0 -> infinity reproduces the Newtonian solution
+/// (exactly for tau0 = inf, to round-off for tau0 = 1e30).
 #[test]
 fn eyring_friction_and_newtonian_limit() {
     let c = gear_contact(11.5e-3, 10135.0, 2400.0); // near the start of contact: large slip
@@ -278,6 +279,22 @@ fn eyring_friction_and_newtonian_limit() {
     let sinf = ws.solve_steady(&c, &Lubricant::m1(f64::INFINITY)).unwrap();
     assert_eq!(sinf.h_c_m, sn.h_c_m);
     assert_eq!(sinf.mu, sn.mu);
+    // tau0 = 1e30 takes the Ree-Eyring code path (flow factor Phi(S, t), exact Eyring stress)
+    // and must reproduce the Newtonian solution to round-off
+    let s30 = ws.solve_steady(&c, &Lubricant::m1(1e30)).unwrap();
+    for (a, b, what) in [
+        (s30.h_c_m, sn.h_c_m, "h_c"),
+        (s30.h_min_m, sn.h_min_m, "h_min"),
+        (s30.h0_m, sn.h0_m, "h0"),
+        (s30.mu, sn.mu, "mu"),
+        (s30.p_max_pa, sn.p_max_pa, "p_max"),
+        (s30.compliance_m_per_n, sn.compliance_m_per_n, "compliance"),
+    ] {
+        assert!(
+            (a / b - 1.0).abs() < 1e-12,
+            "{what}: tau0 1e30 {a:e} vs Newtonian {b:e}"
+        );
+    }
     let sbig = ws.solve_steady(&c, &Lubricant::m1(1e13)).unwrap();
     assert!((sbig.h_c_m / sn.h_c_m - 1.0).abs() < 1e-4);
     assert!((sbig.mu / sn.mu - 1.0).abs() < 1e-3);

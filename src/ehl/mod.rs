@@ -45,9 +45,20 @@
 //!   (d(rho h)/dh0)_steady dh0/dt`, this source enters eq. 14's time term, and the extra load
 //!   needed to keep `h0` fixed is computed by a second linear solve. Checked against the lag of
 //!   `h0` in a transient load ramp (`F = F_s(h0) + c_sq dh0/dt`).
-//! * Friction (eqs. 17-18): shear stress on the pinion surface (z = 0), Couette part with the
-//!   exact Eyring stress `tau0 asinh(eta |u_s|/(tau0 h))` (Newtonian `eta u_s/h`) plus the
-//!   Poiseuille part `-(h/2) dp/dx`, integrated from the inlet to the rupture point.
+//! * Friction (eqs. 17-18): shear stress on the pinion surface (z = 0), integrated from the
+//!   inlet to the rupture point: Newtonian `eta u_s/h - (h/2) dp/dx`, Ree-Eyring the exact
+//!   `tau0 (asinh(S t/sinh t) - t)` ([`rheology`]; first order in `t` it is the Couette Eyring
+//!   stress `tau0 asinh(S)` plus the Poiseuille part).
+//!
+//! # Rheology (eq. 14)
+//! The Ree-Eyring generalized Reynolds equation is solved in its exact isothermal form (the
+//! Yang-Wen integrals `F0`, `F1` of `eta* = eta (tau/tau0)/sinh(tau/tau0)` with the linear
+//! stress of eq. 17 evaluated in closed form, [`rheology`]): the pressure flux carries the
+//! face factor `Phi(S, t)` (`S` the Couette, `t` the pressure-gradient stress over `tau0`),
+//! included in the exact Newton Jacobian. (Until solver revision 2 a film-constant secant
+//! viscosity `eta asinh(S)/S` was used: it neglects the gradient stress and takes the secant
+//! instead of the tangent fluidity; at the default pitch point the exact form changes h_c by
+//! -0.5 %, h_min by -1.9 %, p_max by -4 % (outlet spike) and mu by +3 %.)
 //!
 //! # Transient
 //! [`EhlWorkspace::solve_transient`] takes one backward-Euler step (first order in time) of
@@ -64,6 +75,7 @@ mod band;
 mod dry;
 pub mod kernel;
 pub mod reference;
+pub mod rheology;
 mod solver;
 
 pub use dry::DrySolution;
@@ -98,12 +110,13 @@ pub enum DensityModel {
 pub enum Rheology {
     /// Newtonian fluid.
     Newtonian,
-    /// Ree-Eyring fluid, shear rate `(tau0/eta) sinh(tau/tau0)`. Implemented in the
-    /// generalized-Reynolds form of eq. 14 with a film-constant Eyring effective viscosity
-    /// `eta* = eta sinh^-1(s)/s`, `s = eta |u_g - u_p|/(tau0 h)` (the exact Eyring stress of the
-    /// sliding (Couette) flow, `tau = tau0 asinh(s)`); the Poiseuille contribution to the stress
-    /// inside `sinh` is neglected. Then `eta_e = eta*`, `eta'_e = 2 eta*`, `rho* = rho_e = rho`
-    /// and eq. 14 has `(rho/eta)_e = rho/eta*`. `tau0 -> infinity` gives `eta* = eta` exactly.
+    /// Ree-Eyring fluid, shear rate `(tau0/eta) sinh(tau/tau0)`: the exact isothermal
+    /// generalized Reynolds equation (eq. 14, Yang & Wen's integrals in closed form, see
+    /// [`rheology`]): pressure flux `(rho h^3/(12 eta)) Phi(S, t) dp/dx` with
+    /// `S = eta (u_g - u_p)/(tau0 h)`, `t = h (dp/dx)/(2 tau0)`, `rho* = rho_e = rho`, and the
+    /// exact surface stress of eq. 17 `tau(0) = tau0 (asinh(S t/sinh t) - t)` for friction.
+    /// `tau0 -> infinity` gives `Phi = 1` and the Newtonian equations (to round-off at
+    /// `tau0` = 1e30; exactly the Newtonian code path for `tau0 = inf`).
     ReeEyring {
         /// Eyring stress (Pa); a few MPa for gear oils.
         tau0_pa: f64,

@@ -19,6 +19,7 @@ use super::band::BandLu;
 use super::dry::DryGrid;
 use super::kernel::{strip_log_integral, ElasticKernel};
 use super::reference;
+use super::rheology::{eyring_flow_factor, eyring_lower_surface_stress};
 use super::{ContactInput, EhlError, EhlSolution, Lubricant, SolverSettings, Upwind};
 use std::f64::consts::PI;
 
@@ -107,6 +108,10 @@ struct Problem<'a> {
     lub: &'a Lubricant,
     us_abs: f64,
     tau0: f64,
+    /// Ree-Eyring with finite `tau0`: the face flow factor `Phi(S, t)` of `ehl::rheology`.
+    eyring: bool,
+    /// `t = kappa H dP/dX` (`t = h (dp/dx)/(2 tau0)` in dimensionless variables).
+    kappa: f64,
     u_e: f64,
 }
 
@@ -123,6 +128,8 @@ impl<'a> Problem<'a> {
             lub,
             us_abs: c.u_slide_m_s().abs(),
             tau0: lub.tau0_pa(),
+            eyring: lub.tau0_pa().is_finite(),
+            kappa: sc.h_scale() * sc.ph / (2.0 * lub.tau0_pa() * sc.b),
             u_e,
         }
     }
@@ -320,6 +327,13 @@ pub struct EhlWorkspace {
     eps: Vec<f64>,
     eps_p: Vec<f64>,
     eps_h: Vec<f64>,
+    /// Nodal Eyring sliding parameter `S = eta |u_s|/(tau0 h)` and its P, H derivatives.
+    es: Vec<f64>,
+    es_p: Vec<f64>,
+    es_h: Vec<f64>,
+    /// Face fluxes `eps_f Phi_f (P_{i+1} - P_i)` and their derivatives by (P_i, P_{i+1},
+    /// H_i, H_{i+1}).
+    fx: Vec<[f64; 5]>,
     q: Vec<f64>,
     q_p: Vec<f64>,
     q_h: Vec<f64>,
@@ -386,6 +400,10 @@ impl EhlWorkspace {
             eps: vec![0.0; n],
             eps_p: vec![0.0; n],
             eps_h: vec![0.0; n],
+            es: vec![0.0; n],
+            es_p: vec![0.0; n],
+            es_h: vec![0.0; n],
+            fx: vec![[0.0; 5]; n],
             q: vec![0.0; n],
             q_p: vec![0.0; n],
             q_h: vec![0.0; n],
@@ -780,38 +798,34 @@ impl EhlWorkspace {
         }
     }
 
-    /// Nodal flow coefficients and their derivatives.
+    /// Nodal flow coefficients and their derivatives: the Newtonian `eps = rho H^3/(eta lambda)`
+    /// and, for Ree-Eyring, `S = eta |u_s|/(tau0 h)`; the Eyring flow factor is a face quantity
+    /// (it depends on the pressure gradient) applied in [`Self::residual_jacobian`].
     fn props(&mut self, pr: &Problem) {
         let lub = pr.lub;
         let pref = pr.sc.ph;
         let hs = pr.sc.h_scale();
-        let eyring = pr.tau0.is_finite() && pr.us_abs > 0.0;
+        let sfac = lub.eta0_pa_s * pr.us_abs / (pr.tau0 * hs);
         for i in 0..self.n {
             let hh = self.h[i].max(H_FLOOR);
             let pd = self.p[i].max(0.0) * pref;
             let (lne, dlne) = lub.ln_viscosity_ratio(pd);
             let (rho, drho) = lub.density_ratio(pd);
-            let mut ln_es = lne;
-            let mut dl_p = dlne * pref;
-            let mut dl_h = 0.0;
-            if eyring {
-                let s = lub.eta0_pa_s * lne.exp() * pr.us_abs / (pr.tau0 * hh * hs);
-                let (lnphi, psi) = eyring_factor(s);
-                ln_es += lnphi;
-                dl_p *= 1.0 + psi;
-                dl_h = -psi / hh;
-            }
-            let e = rho * hh * hh * hh / pr.lambda * (-ln_es).exp();
+            let dl_p = dlne * pref;
+            let e = rho * hh * hh * hh / pr.lambda * (-lne).exp();
             self.eps[i] = e;
             self.eps_p[i] = e * (drho * pref / rho - dl_p);
-            self.eps_h[i] = if self.h[i] > H_FLOOR {
-                e * (3.0 / hh - dl_h)
-            } else {
-                0.0
-            };
+            let free = self.h[i] > H_FLOOR;
+            self.eps_h[i] = if free { e * 3.0 / hh } else { 0.0 };
+            if pr.eyring {
+                let sv = sfac * lne.exp() / hh;
+                self.es[i] = sv;
+                self.es_p[i] = sv * dl_p;
+                self.es_h[i] = if free { -sv / hh } else { 0.0 };
+            }
             self.q[i] = rho * hh;
             self.q_p[i] = drho * pref * hh;
-            self.q_h[i] = if self.h[i] > H_FLOOR { rho } else { 0.0 };
+            self.q_h[i] = if free { rho } else { 0.0 };
         }
     }
 
@@ -824,26 +838,63 @@ impl EhlWorkspace {
         }
     }
 
+    /// Face fluxes of the pressure (Poiseuille) term, `eps_f Phi_f (P_{i+1} - P_i)` with
+    /// `eps_f` the mean of the nodal `eps` and the exact Ree-Eyring factor
+    /// `Phi_f = Phi(S_f, t_f)` (`S_f` the mean of the nodal `S`, `t_f = kappa H_f dP/dX`,
+    /// `H_f` the mean film), 1 for a Newtonian fluid; with derivatives.
+    fn face_fluxes(&mut self, pr: &Problem) {
+        let n = self.n;
+        let idx = 1.0 / self.dx;
+        for f in 0..n - 1 {
+            let (l, r) = (f, f + 1);
+            let ef = 0.5 * (self.eps[l] + self.eps[r]);
+            let d = self.p[r] - self.p[l];
+            if !pr.eyring {
+                self.fx[f] = [
+                    ef * d,
+                    0.5 * self.eps_p[l] * d - ef,
+                    0.5 * self.eps_p[r] * d + ef,
+                    0.5 * self.eps_h[l] * d,
+                    0.5 * self.eps_h[r] * d,
+                ];
+                continue;
+            }
+            let sf = 0.5 * (self.es[l] + self.es[r]);
+            let hf = 0.5 * (self.h[l].max(H_FLOOR) + self.h[r].max(H_FLOOR));
+            let tf = pr.kappa * hf * d * idx;
+            let (phi, phi_s, phi_t) = eyring_flow_factor(sf, tf);
+            let g = ef * phi;
+            // d t_f / d P_r = kappa H_f/dX = -d t_f/d P_l; d t_f/d H = kappa d/(2 dX) (if free)
+            let tp = pr.kappa * hf * idx;
+            let th = 0.5 * pr.kappa * d * idx;
+            let th_l = if self.h[l] > H_FLOOR { th } else { 0.0 };
+            let th_r = if self.h[r] > H_FLOOR { th } else { 0.0 };
+            let ed = ef * d;
+            self.fx[f] = [
+                g * d,
+                0.5 * self.eps_p[l] * phi * d + ed * (0.5 * phi_s * self.es_p[l] - phi_t * tp) - g,
+                0.5 * self.eps_p[r] * phi * d + ed * (0.5 * phi_s * self.es_p[r] + phi_t * tp) + g,
+                0.5 * self.eps_h[l] * phi * d + ed * (0.5 * phi_s * self.es_h[l] + phi_t * th_l),
+                0.5 * self.eps_h[r] * phi * d + ed * (0.5 * phi_s * self.es_h[r] + phi_t * th_r),
+            ];
+        }
+    }
+
     /// Reynolds residuals (all interior nodes, unconstrained) and Jacobian rows.
     fn residual_jacobian(&mut self, pr: &Problem) {
         let n = self.n;
         let idx2 = 1.0 / (self.dx * self.dx);
+        self.face_fluxes(pr);
         for i in 1..n - 1 {
             let cq = self.couette_coef(i);
-            let ep = 0.5 * (self.eps[i] + self.eps[i + 1]);
-            let em = 0.5 * (self.eps[i - 1] + self.eps[i]);
-            let dpp = self.p[i + 1] - self.p[i];
-            let dpm = self.p[i] - self.p[i - 1];
+            let (fm, fp) = (self.fx[i - 1], self.fx[i]);
             let qm2 = if i >= 2 { self.q[i - 2] } else { 0.0 };
             let cou = cq[0] * qm2 + cq[1] * self.q[i - 1] + cq[2] * self.q[i];
             let tr = match pr.q_old {
                 Some(qo) => pr.beta * (self.q[i] - qo[i]),
                 None => 0.0,
             };
-            self.res[i] = idx2 * (ep * dpp - em * dpm) - cou - tr;
-            let de_n = 0.5 * dpp * idx2;
-            let de_i = 0.5 * (dpp - dpm) * idx2;
-            let de_p = -0.5 * dpm * idx2;
+            self.res[i] = idx2 * (fp[0] - fm[0]) - cou - tr;
             let bt = if pr.q_old.is_some() { pr.beta } else { 0.0 };
             let (qpm2, qhm2) = if i >= 2 {
                 (self.q_p[i - 2], self.q_h[i - 2])
@@ -852,15 +903,15 @@ impl EhlWorkspace {
             };
             self.jp[i] = [
                 -cq[0] * qpm2,
-                em * idx2 + de_p * self.eps_p[i - 1] - cq[1] * self.q_p[i - 1],
-                -(ep + em) * idx2 + de_i * self.eps_p[i] - (cq[2] + bt) * self.q_p[i],
-                ep * idx2 + de_n * self.eps_p[i + 1],
+                -idx2 * fm[1] - cq[1] * self.q_p[i - 1],
+                idx2 * (fp[1] - fm[2]) - (cq[2] + bt) * self.q_p[i],
+                idx2 * fp[2],
             ];
             self.jh[i] = [
                 -cq[0] * qhm2,
-                de_p * self.eps_h[i - 1] - cq[1] * self.q_h[i - 1],
-                de_i * self.eps_h[i] - (cq[2] + bt) * self.q_h[i],
-                de_n * self.eps_h[i + 1],
+                -idx2 * fm[3] - cq[1] * self.q_h[i - 1],
+                idx2 * (fp[3] - fm[4]) - (cq[2] + bt) * self.q_h[i],
+                idx2 * fp[4],
             ];
         }
         self.res[0] = 0.0;
@@ -1199,7 +1250,6 @@ impl EhlWorkspace {
         for i in 0..=icav {
             let eta = pr.lub.viscosity_pa_s(p_pa[i]);
             let hh = h_m[i].max(H_FLOOR * hs);
-            let tc = us.signum() * pr.lub.shear_stress_pa(eta, us.abs() / hh);
             let dpdx = if i == 0 {
                 (p_pa[1] - p_pa[0]) / dxm
             } else if i == n - 1 {
@@ -1207,7 +1257,15 @@ impl EhlWorkspace {
             } else {
                 (p_pa[i + 1] - p_pa[i - 1]) / (2.0 * dxm)
             };
-            let tau = tc - 0.5 * hh * dpdx;
+            // eq. 17 at z = 0: Newtonian eta u_s/h - (h/2) dp/dx; Ree-Eyring exact
+            // tau0 (asinh(S B(t)) - t) (ehl::rheology)
+            let tau = if pr.eyring {
+                let sv = eta * us / (pr.tau0 * hh);
+                let tv = 0.5 * hh * dpdx / pr.tau0;
+                pr.tau0 * eyring_lower_surface_stress(sv, tv)
+            } else {
+                eta * us / hh - 0.5 * hh * dpdx
+            };
             let wgt = if i == 0 || i == icav { 0.5 } else { 1.0 };
             ff += wgt * tau * dxm;
         }
@@ -1370,17 +1428,6 @@ fn v2_dot(v2p: &[f64], x: &[f64]) -> f64 {
         s += v * x[2 * j];
     }
     s - x[1]
-}
-
-/// `(ln phi, psi)` with `phi(s) = asinh(s)/s` (Eyring viscosity ratio eta*/eta) and
-/// `psi = d ln phi/d ln s`.
-pub(crate) fn eyring_factor(s: f64) -> (f64, f64) {
-    if s < 1e-4 {
-        (-s * s / 6.0, -s * s / 3.0)
-    } else {
-        let a = s.asinh();
-        ((a / s).ln(), s / (a * (1.0 + s * s).sqrt()) - 1.0)
-    }
 }
 
 #[cfg(test)]
