@@ -335,6 +335,7 @@ impl PairLaw for MapLaw {
         Ok((f, d0 + w * (d1 - d0)))
     }
 
+    #[inline]
     fn friction(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<f64, String> {
         use crate::maps::lookup::{H_C, MU};
         match self.coulomb_mu {
@@ -348,6 +349,7 @@ impl PairLaw for MapLaw {
         }
     }
 
+    #[inline]
     fn film(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<(f64, f64), String> {
         if !self.lookup.lubricated {
             return Ok((0.0, 0.0));
@@ -366,6 +368,7 @@ impl PairLaw for MapLaw {
         Ok((h_c, h_max))
     }
 
+    #[inline]
     fn damping(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<f64, String> {
         use crate::maps::lookup::{H0, SQUEEZE};
         if !self.lookup.lubricated {

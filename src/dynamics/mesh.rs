@@ -160,6 +160,7 @@ impl<P: PairLaw> GearMesh<P> {
     }
 
     /// Load sharing at a positive deflection: forces and slopes per slot.
+    #[inline(always)]
     fn pair_forces(&self, delta: f64) -> Result<[(f64, f64); 2], String> {
         let mut out = [(0.0, 0.0); 2];
         for (o, slot) in out.iter_mut().zip(self.slots.iter()) {
@@ -220,6 +221,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         [arm(&self.slots[0]), arm(&self.slots[1])]
     }
 
+    #[inline(always)]
     fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, String> {
         let mut ev = MeshEvaluation::NONE;
         for (s, slot) in ev.s_m.iter_mut().zip(self.slots.iter()) {

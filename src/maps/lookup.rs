@@ -361,17 +361,46 @@ impl MapLookup {
 
     /// Position cell of `s_m` (clamped to the axis): index k and weight of node k + 1. The
     /// two most recent answers are remembered (the two tooth pairs of a step ask repeatedly).
-    #[inline]
+    #[inline(always)]
     pub fn position_cell(&self, s_m: f64) -> (usize, f64) {
         let memo = self.cell_memo.get();
-        for (s, k, w) in memo {
-            if s == s_m {
-                return (k, w);
-            }
+        if memo[0].0 == s_m {
+            return (memo[0].1, memo[0].2);
         }
+        if memo[1].0 == s_m {
+            return (memo[1].1, memo[1].2);
+        }
+        self.position_cell_search(s_m)
+    }
+
+    /// The search behind [`Self::position_cell`] when `s_m` is not remembered.
+    #[cold]
+    #[inline(never)]
+    fn position_cell_search(&self, s_m: f64) -> (usize, f64) {
+        let memo = self.cell_memo.get();
         let (smin, smax) = self.position_range_m();
         let sc = s_m.clamp(smin, smax);
-        let k = cell(&self.s, sc);
+        // the pairs move by a fraction of a cell per step: try the remembered cells and their
+        // right neighbours first (the same cell as `cell` finds: s[k] <= sc < s[k + 1], the
+        // last cell closed)
+        let last = self.s.len() - 2;
+        let holds = |k: usize| k <= last && self.s[k] <= sc && (sc < self.s[k + 1] || k == last);
+        let mut k = usize::MAX;
+        for (ms, mk, _) in memo {
+            if !ms.is_nan() {
+                if holds(mk) {
+                    k = mk;
+                    break;
+                }
+                if holds(mk + 1) {
+                    k = mk + 1;
+                    break;
+                }
+            }
+        }
+        if k == usize::MAX {
+            k = cell(&self.s, sc);
+        }
         let w = (sc - self.s[k]) / (self.s[k + 1] - self.s[k]);
         self.cell_memo.set([(s_m, k, w), memo[0]]);
         (k, w)
@@ -396,7 +425,7 @@ impl MapLookup {
     /// both clamped to the map (h0 continues linearly in load with its edge slope): the
     /// time loop's cheap path, one logarithm and two Horner cubics per quantity. Range
     /// checks are the caller's ([`Self::sample`] does them).
-    #[inline]
+    #[inline(always)]
     pub fn some<const N: usize>(&self, force_n: f64, s_m: f64, qs: [usize; N]) -> [(f64, f64); N] {
         let (k, ws) = self.position_cell(s_m);
         let (fmin, fmax) = self.range;
