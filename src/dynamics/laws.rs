@@ -197,15 +197,16 @@ pub struct MapLaw {
 /// F(delta) of every tooth pair law, one law per (tooth, position node), in flat arrays.
 /// Law `l` has the nodes `delta[l * stride ..][..stride]`: node 0 is F = 0, node j >= 1 the
 /// load node j - 1 with delta_j = F_j / k_li + a(F_j) and slope k_e,j = 1/(1/k_li + da/dF),
-/// and a last entry +inf. Cell j (between nodes j and j + 1) holds the cubic Hermite
-/// interpolant with the exact slopes in power form of x = delta - delta_j, so an evaluation
-/// is two Horner polynomials and no division: cell 0 is the exactly linear ramp below the
-/// smallest load, the last cell the linear continuation past the largest.
+/// and a last entry +inf. Cell j (between nodes j and j + 1, `cells[l * (stride - 1) + j]`)
+/// holds [delta_j, delta_j+1, c0, c1, c2, c3]: the cubic Hermite interpolant with the exact
+/// slopes in power form of x = delta - delta_j, so an evaluation is one record, two Horner
+/// polynomials and no division. Cell 0 is the exactly linear ramp below the smallest load,
+/// the last cell the linear continuation past the largest.
 #[derive(Debug, Clone)]
 struct InverseLaws {
     stride: usize,
     delta: Vec<f64>,
-    coef: Vec<[f64; 4]>,
+    cells: Vec<[f64; 6]>,
     /// Cell of the previous evaluation per law: successive calls (Newton iterates,
     /// neighbouring steps) land in the same or the next cell, so the search is usually O(1).
     hint: Vec<std::cell::Cell<u32>>,
@@ -218,7 +219,7 @@ impl InverseLaws {
         debug_assert!(n + 1 == self.stride && force.len() == n && k_e.len() == n);
         self.delta.extend_from_slice(delta);
         self.delta.push(f64::INFINITY);
-        self.coef.push([0.0, k_e[0], 0.0, 0.0]);
+        self.cells.push([0.0, delta[1], 0.0, k_e[0], 0.0, 0.0]);
         for j in 1..n - 1 {
             let h = delta[j + 1] - delta[j];
             let (a, b) = (force[j], force[j + 1]);
@@ -226,31 +227,39 @@ impl InverseLaws {
             // Hermite basis in t = x / h with end slopes ka h, kb h, expanded in powers of x
             let c2 = (3.0 * (b - a) / h - 2.0 * ka - kb) / h;
             let c3 = (2.0 * (a - b) / h + ka + kb) / (h * h);
-            self.coef.push([a, ka, c2, c3]);
+            self.cells.push([delta[j], delta[j + 1], a, ka, c2, c3]);
         }
-        self.coef.push([force[n - 1], k_e[n - 1], 0.0, 0.0]);
-        self.coef.push([0.0; 4]); // the +inf entry's cell, never used
+        self.cells.push([
+            delta[n - 1],
+            f64::INFINITY,
+            force[n - 1],
+            k_e[n - 1],
+            0.0,
+            0.0,
+        ]);
         self.hint.push(std::cell::Cell::new(0));
     }
 
     /// F and dF/d delta of law `l` at `delta_m` >= 0.
     #[inline(always)]
     fn eval(&self, l: usize, delta_m: f64) -> (f64, f64) {
-        let base = l * self.stride;
-        let d = &self.delta[base..base + self.stride];
+        let nc = self.stride - 1;
+        let cells = &self.cells[l * nc..(l + 1) * nc];
         let hint = &self.hint[l];
-        let h0 = hint.get() as usize;
-        let j = if d[h0] <= delta_m && delta_m < d[h0 + 1] {
+        let h0 = (hint.get() as usize).min(nc - 1);
+        let inside = |c: &[f64; 6]| c[0] <= delta_m && delta_m < c[1];
+        let j = if inside(&cells[h0]) {
             h0
-        } else if h0 + 2 < d.len() && d[h0 + 1] <= delta_m && delta_m < d[h0 + 2] {
+        } else if h0 + 1 < nc && inside(&cells[h0 + 1]) {
             h0 + 1
         } else {
+            let d = &self.delta[l * self.stride..(l + 1) * self.stride];
             let j = d.partition_point(|&x| x <= delta_m).max(1) - 1;
-            j.min(d.len() - 2)
+            j.min(nc - 1)
         };
         hint.set(j as u32);
-        let [c0, c1, c2, c3] = self.coef[base + j];
-        let x = delta_m - d[j];
+        let [d0, _, c0, c1, c2, c3] = cells[j];
+        let x = delta_m - d0;
         (
             c0 + x * (c1 + x * (c2 + x * c3)),
             c1 + x * (2.0 * c2 + x * (3.0 * c3)),
@@ -260,7 +269,7 @@ impl InverseLaws {
     /// The ramp slope k_e,0 of law `l`.
     #[inline(always)]
     fn ramp_slope(&self, l: usize) -> f64 {
-        self.coef[l * self.stride][1]
+        self.cells[l * (self.stride - 1)][3]
     }
 }
 
@@ -277,7 +286,7 @@ impl MapLaw {
         let mut inverse = InverseLaws {
             stride: nl + 2,
             delta: Vec::with_capacity(2 * np * (nl + 2)),
-            coef: Vec::with_capacity(2 * np * (nl + 2)),
+            cells: Vec::with_capacity(2 * np * (nl + 1)),
             hint: Vec::with_capacity(2 * np),
         };
         let h_c_max: Vec<f64> = (0..np).map(|k| lookup.node(k, 0, H_C).1).collect();
