@@ -173,6 +173,7 @@ impl<P: PairLaw> GearMesh<P> {
 }
 
 impl<P: PairLaw> MeshLaw for GearMesh<P> {
+    #[inline(always)]
     fn prepare(&mut self, t_s: f64) -> Result<(), String> {
         let theta = self.theta0_rad + self.omega_pinion_rad_s * t_s;
         let pairs = self.pair.pairs_in_contact(theta);
