@@ -29,6 +29,16 @@ const LIN_TOL: f64 = 1e-4;
 /// A transient step regrids when (current Hertz b)/(state's grid b) leaves this range.
 const REGRID_LO: f64 = 0.6;
 const REGRID_HI: f64 = 1.3;
+/// In transient steps the banded preconditioner is kept while the active set differs from the
+/// one it was built for in at most this many nodes (the mismatch is a low-rank perturbation that GMRES absorbs
+/// in about one extra iteration per node; the cavitation front moves 1-2 nodes per Newton step,
+/// which used to force a refactorisation at every step) ...
+const PREC_MAX_CHANGED: usize = 6;
+/// ... unless the iteration is close to convergence (last pressure change below this): there
+/// an exact-active-set preconditioner avoids a 1-node active-set cycle at the 1e-5 level ...
+const PREC_EXACT_BELOW: f64 = 1e-3;
+/// ... and the last linear solve needed at most this many GMRES iterations.
+const PREC_SLOW_GMRES: usize = 25;
 /// Nested iteration stops halving the grid below this many nodes.
 const COARSEST: usize = 96;
 
@@ -360,6 +370,8 @@ pub struct EhlWorkspace {
     prec_valid: bool,
     prec_active: Vec<bool>,
     prec_scales: Option<Scales>,
+    /// Refactor the preconditioner on every active-set change (set for transient retries).
+    strict_prec: bool,
     /// Dry-contact grid (created on the first dry solve).
     dry: Option<Box<DryGrid>>,
 }
@@ -434,6 +446,7 @@ impl EhlWorkspace {
             prec_valid: false,
             prec_active: vec![false; n],
             prec_scales: None,
+            strict_prec: false,
             dry: None,
         })
     }
@@ -579,7 +592,9 @@ impl EhlWorkspace {
             self.prec_valid = false;
             self.p.copy_from_slice(&prev.p);
             self.hc = prev.hc;
+            self.strict_prec = true;
             conv = self.newton(&pr, self.s.max_iter, &mut it);
+            self.strict_prec = false;
         }
         if conv.is_err() {
             // restart from the steady-type initial guess with load continuation
@@ -1050,6 +1065,9 @@ impl EhlWorkspace {
         let mut last = (f64::NAN, f64::NAN);
         let mut p_old = vec![0.0; n];
         let mut last_lin = 0usize;
+        // transient steps (first attempt) tolerate a lagged active set in the preconditioner;
+        // steady solves and retries refactor on every active-set change (robust at light load)
+        let lag_ok = pr.q_old.is_some() && !self.strict_prec;
         if pr.q_old.is_none() {
             // steady problems never reuse a preconditioner: results independent of history
             self.prec_valid = false;
@@ -1075,7 +1093,12 @@ impl EhlWorkspace {
                 .zip(&self.prec_active)
                 .filter(|(a, b)| a != b)
                 .count();
-            let refactor = !self.prec_valid || changed > 0 || last_lin > 25;
+            let tolerated = if lag_ok && last.0 >= PREC_EXACT_BELOW {
+                PREC_MAX_CHANGED
+            } else {
+                0
+            };
+            let refactor = !self.prec_valid || changed > tolerated || last_lin > PREC_SLOW_GMRES;
             if refactor {
                 if self.build_precond().is_err() {
                     return Err(last);
