@@ -96,6 +96,9 @@ pub struct WindowRun {
     pub contact_solves: u64,
     /// Coupling passes over the window (1 per step for the surrogate).
     pub passes: u64,
+    /// Transient films restarted steady on a grid for a much lighter or heavier load
+    /// (history lost for that step); 0 for the surrogate.
+    pub film_restarts: u64,
 }
 
 /// Result of a check.
@@ -272,6 +275,8 @@ struct Solved {
 struct ToothContact {
     tooth: u32,
     ws: Option<EhlWorkspace>,
+    /// workspace of the solve at the total tooth force (film and friction)
+    probe_ws: Option<EhlWorkspace>,
     /// committed previous time level (lubricated), None before the first solve
     prev: Option<TransientState>,
     datum_ws: Option<EhlWorkspace>,
@@ -291,6 +296,8 @@ struct ContactSolver {
     speed_rpm: f64,
     lubricated: bool,
     film: FilmModel,
+    /// film restarts on a grid for the new load (see `ContactSolver::at_force`)
+    restarts: std::sync::atomic::AtomicU64,
 }
 
 impl ContactSolver {
@@ -367,9 +374,26 @@ impl ContactSolver {
                 .or_else(|| t.prev.clone());
             return Ok(self.steady(&mut t.ws, warm.as_ref(), force_n, s_m)?.2);
         }
+        let c = self.contact.input(force_n, s_m, self.speed_rpm);
+        if let (Some(ws), true) = (&t.ws, t.prev.is_some()) {
+            // The transient grid keeps its extent in units of the Hertz half-width from the
+            // pair's first solve, while a lighter load needs a longer inlet (in those units)
+            // for a flooded film (`SolverSettings::suggested_domain`): a heavy-load grid
+            // starves the light-load film (30 % thinner at 2 % of the nominal load). When
+            // the needed inlet is 25 % longer than the grid's, the film restarts steady on
+            // a grid for the new load (its history is lost for that step; counted).
+            let want = settings_for(&self.base, &c, &self.lub);
+            let have = ws.settings().x_in_over_b;
+            // (and when the grid is far too long: a light-load grid under a heavy load
+            // resolves the Hertz zone with a handful of nodes)
+            if want.x_in_over_b < 1.25 * have || want.x_in_over_b > 0.6 * have {
+                t.prev = None;
+                self.restarts
+                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+        }
         match (&t.prev, self.lubricated) {
             (Some(prev), true) => {
-                let c = self.contact.input(force_n, s_m, self.speed_rpm);
                 let ws = t.ws.as_mut().expect("a pair with history has a workspace");
                 let (sol, state) = ws.solve_transient(&c, &self.lub, prev, dt_s)?;
                 Ok(Solved {
@@ -440,6 +464,7 @@ pub fn check(
         wall_s: 0.0,
         contact_solves: 0,
         passes: window as u64,
+        film_restarts: 0,
     };
     let t0 = std::time::Instant::now();
     for _ in 0..window {
@@ -456,6 +481,7 @@ pub fn check(
         speed_rpm: cfg.operating.pinion_speed_rpm,
         lubricated,
         film: cs_settings.film,
+        restarts: std::sync::atomic::AtomicU64::new(0),
     };
     let damper = lubricated
         && cs_settings.film
@@ -479,6 +505,7 @@ pub fn check(
         wall_s: 0.0,
         contact_solves: 0,
         passes: 0,
+        film_restarts: 0,
     };
     let t0 = std::time::Instant::now();
     for step in 0..window {
@@ -497,6 +524,7 @@ pub fn check(
                 teeth.push(ToothContact {
                     tooth,
                     ws: None,
+                    probe_ws: None,
                     prev: None,
                     datum_ws: None,
                     datum_state: None,
@@ -568,22 +596,26 @@ pub fn check(
             let out = nm.step(plant, &mut cmesh, &mut state)?;
             let delta = cmesh.deflection_m(out.eps_d).abs();
             // contact solutions at the new pair forces (the pairs in parallel)
-            let forces: Vec<(u32, f64)> = pairs
+            // per pair: the elastic force through the contact spring (deformation
+            // coordination, h0) and the total tooth force incl. the mesh damper's share
+            // (film and friction, evaluated there as the surrogate does)
+            let forces: Vec<(u32, f64, f64)> = pairs
                 .iter()
-                .flatten()
-                .map(|&(tooth, s, cracked)| {
+                .enumerate()
+                .filter_map(|(j, p)| p.map(|p| (j, p)))
+                .map(|(j, (tooth, s, cracked))| {
                     let l = cmesh.law.slot(s, cracked).expect("set above");
-                    (tooth, l.force(delta).0)
+                    (tooth, l.force(delta).0, out.mesh.tooth_force_n[j].abs())
                 })
                 .collect();
             let results: Vec<Result<(f64, bool), CheckError>> = teeth
                 .par_iter_mut()
                 .map(|t| {
-                    let f = forces
+                    let (f, f_tot) = forces
                         .iter()
                         .find(|x| x.0 == t.tooth)
-                        .map(|x| x.1)
-                        .unwrap_or(0.0);
+                        .map(|x| (x.1, x.2))
+                        .unwrap_or((0.0, 0.0));
                     let lin = t.lin.expect("set for every pair in mesh");
                     if f < lin.f_min_n {
                         // on the ramp: the law is exact there, no film solve
@@ -608,17 +640,43 @@ pub fn check(
                     let mut next = lin;
                     if t.fresh && (f - lin.f_lin_n).abs() > 1e-9 * f {
                         let c = (sol.h0_m - lin.h0_lin_m) / (f - lin.f_lin_n);
-                        if c.is_finite()
-                            && c > 0.02 * lin.c_lin_m_per_n
-                            && c < 50.0 * lin.c_lin_m_per_n
-                        {
+                        // a secant outside (0, 1 / k_li) would slow the passes down: any slope
+                        // there contracts, the exact one converges fastest
+                        if c.is_finite() && c > 0.0 && c < lin.flex_m_per_n {
                             next.c_lin_m_per_n = c;
                         }
                     }
                     next.f_lin_n = f;
                     next.h0_lin_m = sol.h0_m;
-                    next.mu = sol.mu;
-                    next.h_c_m = sol.h_c_m;
+                    (next.mu, next.h_c_m) = (sol.mu, sol.h_c_m);
+                    if (f_tot - f).abs() > 1e-3 * f && f_tot >= lin.f_min_n {
+                        // the same film at the total force, from the same previous level
+                        // (own workspace, on the grid of the pair's history)
+                        if let Some(w) = &t.ws {
+                            let want = *w.settings();
+                            solver.workspace_for(&mut t.probe_ws, &want);
+                        }
+                        let mut probe = ToothContact {
+                            tooth: t.tooth,
+                            ws: t.probe_ws.take(),
+                            probe_ws: None,
+                            prev: t.prev.clone(),
+                            datum_ws: None,
+                            datum_state: None,
+                            lin: None,
+                            fresh: false,
+                            pending: None,
+                        };
+                        let at_tot = solver.at_force(&mut probe, f_tot, lin.s_m, dt);
+                        t.probe_ws = probe.ws;
+                        let at_tot = at_tot.map_err(|e| CheckError::Contact {
+                            time_s: t_new,
+                            s_m: lin.s_m,
+                            force_n: f_tot,
+                            source: e,
+                        })?;
+                        (next.mu, next.h_c_m) = (at_tot.mu, at_tot.h_c_m);
+                    }
                     if damper {
                         let ratio =
                             sol.compliance_m_per_n / (lin.flex_m_per_n + sol.compliance_m_per_n);
@@ -663,6 +721,7 @@ pub fn check(
         progress(step as u64 + 1, window as u64);
     }
     cou.wall_s = t0.elapsed().as_secs_f64();
+    cou.film_restarts = solver.restarts.load(std::sync::atomic::Ordering::Relaxed);
     Ok(CheckOutcome {
         surrogate: sur,
         coupled: cou,
