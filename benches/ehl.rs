@@ -60,12 +60,13 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(ws2.solve_steady(black_box(&contact), &lub).unwrap().h_c_m))
     });
 
-    let state = ws.solve_steady(&contact, &lub).unwrap().transient_state();
+    // the step without the optional tangent compliance (as measured before it existed)
+    let state = ws2.solve_steady(&contact, &lub).unwrap().transient_state();
     let next = pitch_contact(nominal * 1.01);
     g.bench_function("transient_step_warm_1024", |b| {
         b.iter(|| {
             black_box(
-                ws.solve_transient(black_box(&next), &lub, &state, 1e-5)
+                ws2.solve_transient(black_box(&next), &lub, &state, 1e-5)
                     .unwrap()
                     .0
                     .h_c_m,

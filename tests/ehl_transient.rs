@@ -214,3 +214,50 @@ fn large_load_history_with_regridding() {
         steady.h0_m
     );
 }
+
+/// Transient tangent compliance (settings.sensitivities on): dh0/dF at the fixed previous time
+/// level equals the central difference of two transient steps from the same previous state at
+/// F (1 +- 0.1 %); the squeeze film makes the step stiffer than the steady contact.
+#[test]
+fn transient_tangent_compliance_matches_finite_difference() {
+    let lub = Lubricant::m1(5e6);
+    let s = SolverSettings::default();
+    let s_off = SolverSettings {
+        sensitivities: false,
+        ..s
+    };
+    let mut ws = EhlWorkspace::new(&s).unwrap();
+    let mut ws_off = EhlWorkspace::new(&s_off).unwrap();
+    let pos = 17.956e-3;
+    let f = 10135.0;
+    let steady = ws
+        .solve_steady(&gear_contact(pos, f, 2400.0), &lub)
+        .unwrap();
+    let st = steady.transient_state();
+    let dt = 1e-5;
+    let f1 = 1.02 * f;
+    let (sol, _) = ws
+        .solve_transient(&gear_contact(pos, f1, 2400.0), &lub, &st, dt)
+        .unwrap();
+    assert!(sol.squeeze_damping_n_s_per_m.is_nan());
+    let d = 1e-3;
+    let mut h = [0.0; 2];
+    for (k, sg) in [1.0, -1.0].iter().enumerate() {
+        let c = gear_contact(pos, f1 * (1.0 + sg * d), 2400.0);
+        let (so, _) = ws_off.solve_transient(&c, &lub, &st, dt).unwrap();
+        assert!(so.compliance_m_per_n.is_nan());
+        h[k] = so.h0_m;
+    }
+    let fd = (h[0] - h[1]) / (2.0 * d * f1);
+    assert!(
+        (sol.compliance_m_per_n / fd - 1.0).abs() < 2e-3,
+        "tangent {} vs FD {fd}",
+        sol.compliance_m_per_n
+    );
+    assert!(
+        sol.compliance_m_per_n > 0.0 && sol.compliance_m_per_n < steady.compliance_m_per_n,
+        "transient {} steady {}",
+        sol.compliance_m_per_n,
+        steady.compliance_m_per_n
+    );
+}

@@ -502,7 +502,8 @@ pub struct EhlSolution {
     /// equations at the solution (one extra linear solve), i.e. at a fixed physical domain.
     /// (Finite differences of separate solves whose domain is given in units of their own `b`
     /// also contain the motion of the inlet boundary with load: negligible at heavy load, large
-    /// for starved light-load contacts.) NaN if sensitivities are off.
+    /// for starved light-load contacts.) In a transient step: the tangent compliance at the fixed
+    /// previous time level ([`EhlWorkspace::solve_transient`]). NaN if sensitivities are off.
     pub compliance_m_per_n: f64,
     /// Quasi-static squeeze damping `c_sq = dF/d(dh0/dt)` at fixed `h0` (N s/m per tooth
     /// pair): the extra load carried when the approach changes at rate `dh0/dt` while the film

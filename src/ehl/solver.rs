@@ -544,7 +544,11 @@ impl EhlWorkspace {
     /// One backward-Euler step of the transient eq. 14 over `dt_s` from `prev` (warm started
     /// from `prev`), for the new operating point `c` (load, radius, speeds may all change).
     /// Returns the solution at the new time level and the state to pass to the next step.
-    /// Compliance and squeeze damping are not computed (NaN) in transient steps. Time
+    /// With `settings.sensitivities` the solution's `compliance_m_per_n` is the transient
+    /// tangent compliance `dh0/dF` at the fixed previous time level (exact derivative of the
+    /// discrete backward-Euler step, one extra linear solve; stiffer than the steady compliance
+    /// because the squeeze film resists the approach); the quasi-static squeeze damping is not
+    /// defined for a step (NaN). Time
     /// discretisation: backward Euler (first order, unconditionally stable).
     pub fn solve_transient(
         &mut self,
@@ -601,7 +605,7 @@ impl EhlWorkspace {
             let more = self.solve_continuation(c, &pr)?;
             it += more;
         }
-        let sol = self.finish(c, &pr, it, false, prev.time_s + dt_s)?;
+        let sol = self.finish(c, &pr, it, self.s.sensitivities, prev.time_s + dt_s)?;
         let st = sol.transient_state();
         Ok((sol, st))
     }
@@ -1343,7 +1347,7 @@ impl EhlWorkspace {
             && sol.h0_m.is_finite()
             && sol.mu.is_finite()
             && sol.h_min_m.is_finite()
-            && (!sens || (compliance.is_finite() && csq.is_finite()));
+            && (!sens || (compliance.is_finite() && (pr.q_old.is_some() || csq.is_finite())));
         if !finite || sol.h_min_m <= 0.0 {
             return Err(EhlError::NonFinite {
                 what: "solution (p, h, h0, mu, compliance or h_min <= 0)",
@@ -1383,6 +1387,14 @@ impl EhlWorkspace {
         let dhc_a = self.sol[1] + self.kc0_dot() / PI;
         let dh0_dw = -hs * (dhc_a + (sc.b / self.s.x0_m).ln() / (2.0 * sc.w));
         let compliance = dh0_dw / c.face_width_m;
+        if pr.q_old.is_some() {
+            // transient step: (a) is the tangent compliance at the fixed previous time level
+            // (the Jacobian contains the backward-Euler term); no quasi-static damping
+            if !compliance.is_finite() {
+                return Err(nonfinite("sensitivities"));
+            }
+            return Ok((compliance, f64::NAN));
+        }
         // (b) squeeze source: d(rho H)/dt = g dh0/dt, g = (dQ/dw)/(dh0/dw)
         let coef = sc.b / pr.u_e;
         let mut gsrc = vec![0.0; n];
