@@ -76,5 +76,11 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(ehl, benches);
+// No HTML plots: criterion draws them with plotters, whose text rendering here is the
+// pure-Rust ab_glyph backend (no system fonts) that criterion does not register a font for.
+criterion_group! {
+    name = ehl;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(ehl);

@@ -87,5 +87,11 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+// No HTML plots: criterion draws them with plotters, whose text rendering here is the
+// pure-Rust ab_glyph backend (no system fonts) that criterion does not register a font for.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);

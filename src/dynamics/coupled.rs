@@ -640,9 +640,11 @@ pub fn check(
                     let mut next = lin;
                     if t.fresh && (f - lin.f_lin_n).abs() > 1e-9 * f {
                         let c = (sol.h0_m - lin.h0_lin_m) / (f - lin.f_lin_n);
-                        // a secant outside (0, 1 / k_li) would slow the passes down: any slope
-                        // there contracts, the exact one converges fastest
-                        if c.is_finite() && c > 0.0 && c < lin.flex_m_per_n {
+                        // the passes contract while |c - c_lin| < 1/k_li + c_lin and converge
+                        // fastest at the exact slope; the light-load film is far softer than
+                        // the tooth (c up to ~3/k_li at 2 % of the nominal load), so only
+                        // non-physical secants are refused
+                        if c.is_finite() && c > 0.0 && c < 1e3 * lin.flex_m_per_n {
                             next.c_lin_m_per_n = c;
                         }
                     }
