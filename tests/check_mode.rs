@@ -67,7 +67,7 @@ fn lubricated_coupled_run_converges_and_is_what_the_surrogate_saves() {
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max);
     // a pass tolerance of 1e-4 of the pair force moves the DTE by a few 1e-4 of its range at
-    // most (the pass tolerance, plus film restarts that slightly different forces may move
+    // most (the pass tolerance, plus film regrids that slightly different forces may move
     // by a step)
     assert!(
         worst < 1e-3 * p2p,

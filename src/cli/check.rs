@@ -75,7 +75,7 @@ struct Side {
     contact_solves: u64,
     passes_per_step: f64,
     newton_iterations_per_step: f64,
-    film_restarts: u64,
+    film_regrids: u64,
 }
 
 impl Side {
@@ -91,7 +91,7 @@ impl Side {
             contact_solves: r.contact_solves,
             passes_per_step: r.passes as f64 / steps as f64,
             newton_iterations_per_step: r.record.newton_iterations as f64 / steps as f64,
-            film_restarts: r.film_restarts,
+            film_regrids: r.film_regrids,
         }
     }
 }

@@ -96,9 +96,9 @@ pub struct WindowRun {
     pub contact_solves: u64,
     /// Coupling passes over the window (1 per step for the surrogate).
     pub passes: u64,
-    /// Transient films restarted steady on a grid for a much lighter or heavier load
-    /// (history lost for that step); 0 for the surrogate.
-    pub film_restarts: u64,
+    /// Transient film histories moved to a grid for a much lighter or heavier load (see
+    /// `EhlWorkspace::adopt_state`); 0 for the surrogate.
+    pub film_regrids: u64,
 }
 
 /// Result of a check.
@@ -296,8 +296,8 @@ struct ContactSolver {
     speed_rpm: f64,
     lubricated: bool,
     film: FilmModel,
-    /// film restarts on a grid for the new load (see `ContactSolver::at_force`)
-    restarts: std::sync::atomic::AtomicU64,
+    /// film histories moved to a grid for the new load (see `ContactSolver::at_force`)
+    regrids: std::sync::atomic::AtomicU64,
 }
 
 impl ContactSolver {
@@ -376,19 +376,22 @@ impl ContactSolver {
         }
         let c = self.contact.input(force_n, s_m, self.speed_rpm);
         if let (Some(ws), true) = (&t.ws, t.prev.is_some()) {
-            // The transient grid keeps its extent in units of the Hertz half-width from the
-            // pair's first solve, while a lighter load needs a longer inlet (in those units)
-            // for a flooded film (`SolverSettings::suggested_domain`): a heavy-load grid
-            // starves the light-load film (30 % thinner at 2 % of the nominal load). When
-            // the needed inlet is 25 % longer than the grid's, the film restarts steady on
-            // a grid for the new load (its history is lost for that step; counted).
+            // The transient grid keeps its extent in units of the Hertz half-width, while a
+            // lighter load needs a longer inlet (in those units) for a flooded film
+            // (`SolverSettings::suggested_domain`): a heavy-load grid starves the light-load
+            // film (30 % thinner at 2 % of the nominal load), and a light-load grid under a
+            // heavy load resolves the Hertz zone with a handful of nodes. When the needed
+            // inlet differs from the grid's by 25 % (or is under 0.6 of it), the film
+            // history moves to a grid for the new load (`EhlWorkspace::adopt_state`; counted).
             let want = settings_for(&self.base, &c, &self.lub);
             let have = ws.settings().x_in_over_b;
-            // (and when the grid is far too long: a light-load grid under a heavy load
-            // resolves the Hertz zone with a handful of nodes)
             if want.x_in_over_b < 1.25 * have || want.x_in_over_b > 0.6 * have {
-                t.prev = None;
-                self.restarts
+                let mut nws =
+                    EhlWorkspace::new(&want).expect("validated config gives valid settings");
+                let prev = t.prev.as_ref().expect("checked above");
+                t.prev = Some(nws.adopt_state(prev, &c, &self.lub)?);
+                t.ws = Some(nws);
+                self.regrids
                     .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
         }
@@ -464,7 +467,7 @@ pub fn check(
         wall_s: 0.0,
         contact_solves: 0,
         passes: window as u64,
-        film_restarts: 0,
+        film_regrids: 0,
     };
     let t0 = std::time::Instant::now();
     for _ in 0..window {
@@ -481,7 +484,7 @@ pub fn check(
         speed_rpm: cfg.operating.pinion_speed_rpm,
         lubricated,
         film: cs_settings.film,
-        restarts: std::sync::atomic::AtomicU64::new(0),
+        regrids: std::sync::atomic::AtomicU64::new(0),
     };
     let damper = lubricated
         && cs_settings.film
@@ -505,7 +508,7 @@ pub fn check(
         wall_s: 0.0,
         contact_solves: 0,
         passes: 0,
-        film_restarts: 0,
+        film_regrids: 0,
     };
     let t0 = std::time::Instant::now();
     for step in 0..window {
@@ -723,7 +726,7 @@ pub fn check(
         progress(step as u64 + 1, window as u64);
     }
     cou.wall_s = t0.elapsed().as_secs_f64();
-    cou.film_restarts = solver.restarts.load(std::sync::atomic::Ordering::Relaxed);
+    cou.film_regrids = solver.regrids.load(std::sync::atomic::Ordering::Relaxed);
     Ok(CheckOutcome {
         surrogate: sur,
         coupled: cou,

@@ -618,10 +618,13 @@ impl EhlWorkspace {
         let n = self.n;
         let so = st.sc;
         let (hs_o, hs_n) = (so.h_scale(), sc.h_scale());
-        let xo: Vec<f64> = self.x.clone(); // same dimensionless grid, old scale
-        let (x_lo, x_hi) = (xo[0] * so.b, xo[n - 1] * so.b);
+        // the state's own dimensionless grid (the workspace's unless the state comes from a
+        // workspace with another extent: `adopt_state`), old scale
+        let no = st.p.len();
+        let dxo = (st.x_out - st.x_in) / (no - 1) as f64;
+        let xo: Vec<f64> = (0..no).map(|i| st.x_in + i as f64 * dxo).collect();
+        let (x_lo, x_hi) = (xo[0] * so.b, xo[no - 1] * so.b);
         let geo_o = so.r / st.r_now;
-        let dxo = self.dx;
         let mut p = vec![0.0; n];
         let mut q = vec![0.0; n];
         let mut tmp = vec![0.0; n];
@@ -658,8 +661,8 @@ impl EhlWorkspace {
         let hc = -st.h0_m / hs_n - lnb * self.dx * p.iter().sum::<f64>() / PI;
         TransientState {
             sc,
-            x_in: st.x_in,
-            x_out: st.x_out,
+            x_in: self.s.x_in_over_b,
+            x_out: self.s.x_out_over_b,
             p,
             hc,
             q,
@@ -667,6 +670,28 @@ impl EhlWorkspace {
             time_s: st.time_s,
             r_now: st.r_now,
         }
+    }
+
+    /// A transient state from a workspace with another domain extent (or node count) remapped
+    /// onto this workspace's grid, at the Hertz scale of `c`: pressure and `rho h` interpolated
+    /// in physical coordinates, the film outside the old domain from its rigid shape and the
+    /// old pressure's deformation (as a regrid does). So a transient sequence can move to a
+    /// grid that suits a much lighter or heavier load (a light load needs a longer inlet, in
+    /// units of its half-width, for a flooded film) without losing its history.
+    pub fn adopt_state(
+        &mut self,
+        st: &TransientState,
+        c: &ContactInput,
+        lub: &Lubricant,
+    ) -> Result<TransientState, EhlError> {
+        c.validate(true)?;
+        if st.p.len() < 2 {
+            return Err(EhlError::StateMismatch {
+                state_nodes: st.p.len(),
+                nodes: self.n,
+            });
+        }
+        Ok(self.regrid_state(st, Scales::of(c), lub))
     }
 
     fn check_state(&self, st: &TransientState) -> Result<(), EhlError> {
