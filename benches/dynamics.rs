@@ -5,6 +5,8 @@
 //! law (the contact work inside a Newton iteration) and the Hertz step and revolution, so the
 //! TDC figures can be read as ratios that do not depend on the machine's load.
 
+mod common;
+use common::paper_map;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use tribogear::config::Config;
@@ -14,25 +16,8 @@ use tribogear::dynamics::laws::{
 use tribogear::dynamics::run::{run, static_start, RunSettings};
 use tribogear::dynamics::{GearMesh, MeshLaw, Newmark};
 use tribogear::geometry::rpm_to_rad_s;
-use tribogear::maps::store::{physics_hash, ContactMap};
 use tribogear::maps::MapLookup;
 use tribogear::stiffness::mesh::MeshStiffness;
-
-/// The paper map: the default map file if it is there and matches, else built in memory.
-fn paper_map(cfg: &Config) -> ContactMap {
-    let path =
-        std::path::PathBuf::from("maps").join(format!("paper-{}.h5", &physics_hash(cfg)[..12]));
-    if let Ok(map) = ContactMap::read(&path) {
-        if map.check_physics(cfg, "").is_ok() && map.require_complete().is_ok() {
-            return map;
-        }
-    }
-    eprintln!(
-        "{} missing: building the paper map in memory",
-        path.display()
-    );
-    ContactMap::build_in_memory(cfg, None).unwrap()
-}
 
 fn bench(c: &mut Criterion) {
     let cfg = Config::paper();

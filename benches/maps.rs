@@ -3,6 +3,8 @@
 //! present, else built in memory, a few minutes). Baseline in the same run: the h0-only lookup
 //! of the cheap multi-quantity path.
 
+mod common;
+use common::paper_map;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use tribogear::config::Config;
@@ -13,25 +15,8 @@ use tribogear::dynamics::run::static_start;
 use tribogear::dynamics::{GearMesh, Newmark};
 use tribogear::geometry::rpm_to_rad_s;
 use tribogear::maps::lookup::{H0, H_C, MU, SQUEEZE};
-use tribogear::maps::store::{physics_hash, ContactMap};
 use tribogear::maps::MapLookup;
 use tribogear::stiffness::mesh::MeshStiffness;
-
-/// The paper map: the default map file if it is there and matches, else built in memory.
-fn paper_map(cfg: &Config) -> ContactMap {
-    let path =
-        std::path::PathBuf::from("maps").join(format!("paper-{}.h5", &physics_hash(cfg)[..12]));
-    if let Ok(map) = ContactMap::read(&path) {
-        if map.check_physics(cfg, "").is_ok() && map.require_complete().is_ok() {
-            return map;
-        }
-    }
-    eprintln!(
-        "{} missing: building the paper map in memory",
-        path.display()
-    );
-    ContactMap::build_in_memory(cfg, None).unwrap()
-}
 
 fn bench(c: &mut Criterion) {
     let cfg = Config::paper();

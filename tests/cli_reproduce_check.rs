@@ -2,23 +2,8 @@
 //! folder holds the report, the data and every figure; the check's JSON and HDF5 carry what
 //! the issue names.
 
-use assert_cmd::Command;
-
-const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
-
-fn run(args: &[&str]) -> Vec<u8> {
-    let out = Command::cargo_bin("tribogear")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
+mod common;
+use common::{run, TINY};
 
 fn png_ok(p: &std::path::Path) {
     let b = std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));

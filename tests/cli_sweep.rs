@@ -1,23 +1,9 @@
 //! `tribogear sweep`: rows equal separate `simulate` runs, and shards merged equal the
 //! single run's table.
 
+mod common;
 use assert_cmd::Command;
-
-const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
-
-fn run(args: &[&str]) -> Vec<u8> {
-    let out = Command::cargo_bin("tribogear")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
+use common::{run, TINY};
 
 #[test]
 fn sweep_rows_equal_simulate_and_shards_merge() {

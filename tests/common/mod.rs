@@ -1,0 +1,21 @@
+//! Shared by the command-line tests.
+
+use assert_cmd::Command;
+
+/// The tiny configuration of the test suite.
+pub const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
+
+/// Run `tribogear` with `args`, assert success (showing stderr otherwise), return stdout.
+pub fn run(args: &[&str]) -> Vec<u8> {
+    let out = Command::cargo_bin("tribogear")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
