@@ -112,12 +112,18 @@ fn revolution_spectrum(x: &[f64], dt_s: f64, f_pinion_hz: f64) -> Spectrum {
     amplitude_spectrum(&x[x.len() - n..], 1.0 / dt_s)
 }
 
-/// Local maxima of the spectrum inside `band` above 5 % of the band's largest, and the
-/// median spacing of neighbouring ones (the sideband spacing of a cluster).
-fn cluster(s: &Spectrum, band: (f64, f64)) -> Option<Cluster> {
+/// Local maxima of the spectrum inside `band`, mesh harmonics (k f_mesh, +-1 bin) left out,
+/// above 5 % of the largest of them, and the median spacing of neighbouring ones (the
+/// sideband spacing of a cluster); the strongest is the cluster's centre.
+fn cluster(s: &Spectrum, band: (f64, f64), f_mesh_hz: f64) -> Option<Cluster> {
     let a = &s.amplitude;
+    let df = s.freq_hz.get(1).copied().unwrap_or(1.0);
+    let harmonic = |f: f64| {
+        let k = (f / f_mesh_hz).round();
+        k >= 1.0 && (f - k * f_mesh_hz).abs() <= 1.5 * df
+    };
     let idx: Vec<usize> = (1..a.len() - 1)
-        .filter(|&k| s.freq_hz[k] >= band.0 && s.freq_hz[k] <= band.1)
+        .filter(|&k| s.freq_hz[k] >= band.0 && s.freq_hz[k] <= band.1 && !harmonic(s.freq_hz[k]))
         .collect();
     let top = idx.iter().map(|&k| a[k]).fold(0.0, f64::max);
     if top <= 0.0 {
@@ -262,7 +268,7 @@ pub fn run(a: Args) -> Result<()> {
         revolution_spectrum(&x, r.dt_s, fp)
     };
     let band = PAPER_CLUSTER_BAND_HZ;
-    let clus = cluster(&tdc_spec, band);
+    let clus = cluster(&tdc_spec, band, f_mesh);
     {
         let opts = figures::SpectrumOptions {
             fmin_hz: band.0,
@@ -473,7 +479,7 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
         Some(c) => {
             let _ = writeln!(
                 o,
-                "| Frequency cluster in {:.1}-{:.1} kHz with sidebands at the pinion rate (figs. 7-8) | {:.0} Hz spacing | {} peaks, strongest {:.0} Hz, median spacing {:.1} Hz | {} |",
+                "| Frequency cluster in {:.1}-{:.1} kHz with sidebands at the pinion rate (figs. 7-8) | {:.0} Hz spacing | {} sidebands (mesh harmonics excluded), centre {:.0} Hz, median spacing {:.1} Hz | {} |",
                 c.band_hz.0 / 1e3,
                 c.band_hz.1 / 1e3,
                 s.f_pinion_hz,
