@@ -51,7 +51,7 @@ pub enum CaseError {
 
 /// Static load sharing of `law` at pinion angle `theta`: the mesh deflection at which the pairs
 /// in contact carry `force_n` together (eqs. 12-13), and the pair forces.
-fn static_sharing<P: PairLaw>(
+pub fn static_sharing<P: PairLaw>(
     pair: &GearPair,
     law: &P,
     cracked_tooth: Option<u32>,

@@ -414,14 +414,7 @@ impl ContactSolver {
 }
 
 fn record_step(rec: &mut Record, state: &State, out: &super::newmark::StepOutput) {
-    rec.t.push(state.t);
-    rec.q.push(state.q);
-    rec.dte.push(out.eps_d);
-    rec.mesh_force.push(out.mesh.mesh_force_n);
-    rec.tooth_force.push(out.mesh.tooth_force_n);
-    rec.mu.push(out.mesh.mu);
-    rec.h_c.push(out.mesh.h_c_m);
-    rec.s.push(out.mesh.s_m);
+    rec.push(state, out);
     rec.newton_iterations += out.iterations as u64;
 }
 

@@ -3,7 +3,7 @@
 //! before the loop; the loop itself does not allocate.
 
 use super::model::{MeshLaw, Plant, NDOF};
-use super::newmark::{DynamicsError, Newmark, State};
+use super::newmark::{DynamicsError, Newmark, State, StepOutput};
 
 /// Time-integration settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,6 +76,19 @@ impl Record {
         }
     }
 
+    /// Append the state after a step and the step's mesh output (Newton iterations are
+    /// counted by the caller, which may also count steps it does not record).
+    pub fn push(&mut self, state: &State, out: &StepOutput) {
+        self.t.push(state.t);
+        self.q.push(state.q);
+        self.dte.push(out.eps_d);
+        self.mesh_force.push(out.mesh.mesh_force_n);
+        self.tooth_force.push(out.mesh.tooth_force_n);
+        self.mu.push(out.mesh.mu);
+        self.h_c.push(out.mesh.h_c_m);
+        self.s.push(out.mesh.s_m);
+    }
+
     /// One coordinate's time series.
     pub fn coordinate(&self, i: usize) -> Vec<f64> {
         self.q.iter().map(|q| q[i]).collect()
@@ -117,14 +130,7 @@ pub fn run<L: MeshLaw>(
         let out = nm.step(plant, law, &mut state)?;
         rec.newton_iterations += out.iterations as u64;
         if i >= n_tr {
-            rec.t.push(state.t);
-            rec.q.push(state.q);
-            rec.dte.push(out.eps_d);
-            rec.mesh_force.push(out.mesh.mesh_force_n);
-            rec.tooth_force.push(out.mesh.tooth_force_n);
-            rec.mu.push(out.mesh.mu);
-            rec.h_c.push(out.mesh.h_c_m);
-            rec.s.push(out.mesh.s_m);
+            rec.push(&state, &out);
         }
         if i % 4096 == 0 {
             progress(i as u64, total);

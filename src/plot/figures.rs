@@ -7,7 +7,6 @@ use super::{Figure, LineChart, Marker, PlotError, Series, SeriesStyle};
 use crate::analysis::spectrum::amplitude_spectrum;
 use crate::config::Config;
 use crate::dynamics::laws::{MapLaw, StiffnessTable};
-use crate::dynamics::PairLaw;
 use crate::geometry::{rpm_to_rad_s, GearPair};
 use crate::maps::{ContactMap, MapLookup};
 use crate::stiffness::mesh::MeshStiffness;
@@ -364,7 +363,8 @@ pub struct FilmCurve {
 /// (pinion tooth, mesh position m, force N) of a pair in contact.
 type Share = Option<(u32, f64, f64)>;
 
-/// Static load sharing (eqs. 12-13) of `law` at pinion angle `theta`: forces per slot.
+/// Static load sharing (eqs. 12-13) of `law` at pinion angle `theta`: forces per slot
+/// (the case's deformation coordination, with each pair's tooth and position).
 fn static_sharing(
     pair: &GearPair,
     law: &MapLaw,
@@ -372,42 +372,11 @@ fn static_sharing(
     theta: f64,
     force_n: f64,
 ) -> Result<[Share; 2], PlotError> {
+    let forces =
+        crate::dynamics::case::static_sharing(pair, law, cracked.then_some(0), theta, force_n)
+            .map_err(PlotError::Data)?;
     let pairs = pair.pairs_in_contact(theta);
-    let total = |d: f64| -> Result<([Share; 2], f64), PlotError> {
-        let mut out = [None, None];
-        let mut sum = 0.0;
-        for (o, p) in out.iter_mut().zip(pairs.iter()) {
-            if let Some(p) = p {
-                let (f, _) = law
-                    .force(p.s_m, cracked && p.pinion_tooth == 0, d)
-                    .map_err(PlotError::Data)?;
-                *o = Some((p.pinion_tooth, p.s_m, f));
-                sum += f;
-            }
-        }
-        Ok((out, sum))
-    };
-    let (mut lo, mut hi) = (0.0, 1e-6);
-    while total(hi)?.1 < force_n {
-        hi *= 2.0;
-        if hi > 1e-2 {
-            return Err(PlotError::Data(format!(
-                "no mesh deflection carries {force_n} N"
-            )));
-        }
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if total(mid)?.1 < force_n {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo < 1e-15 {
-            break;
-        }
-    }
-    Ok(total(0.5 * (lo + hi))?.0)
+    Ok([0, 1].map(|j| pairs[j].map(|p| (p.pinion_tooth, p.s_m, forces[j].0))))
 }
 
 /// Minimum film thickness and friction of the cracked tooth pair along the path of contact
