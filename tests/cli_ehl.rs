@@ -3,18 +3,10 @@
 
 use assert_cmd::Command;
 
+mod common;
+
 fn json(args: &[&str]) -> serde_json::Value {
-    let out = Command::cargo_bin("tribogear")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    serde_json::from_slice(&common::run(args)).unwrap()
 }
 
 #[test]

@@ -5,20 +5,11 @@ use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
+mod common;
+use common::TINY;
 
 fn run(args: &[&str]) -> String {
-    let out = Command::cargo_bin("tribogear")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    String::from_utf8(common::run(args)).unwrap()
 }
 
 fn fails(args: &[&str]) -> String {

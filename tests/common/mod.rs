@@ -1,4 +1,5 @@
-//! Shared by the command-line tests.
+//! Shared by the command-line tests (each test crate uses part of it).
+#![allow(dead_code)]
 
 use assert_cmd::Command;
 
