@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use tribogear::analysis::indicators::Indicators;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, FilmModel, WindowRun};
-use tribogear::io::output::write_check_h5;
+use tribogear::io::output::{write_check_h5, Summary};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -81,10 +81,11 @@ struct Side {
 impl Side {
     fn of(r: &WindowRun) -> Self {
         let steps = r.record.t.len();
+        let sum = Summary::of_record(&r.record);
         Self {
-            dte: Indicators::of(&r.record.dte),
-            z_p: Indicators::of(&r.record.coordinate(2)),
-            x_p: Indicators::of(&r.record.coordinate(4)),
+            dte: sum.dte,
+            z_p: sum.z_p,
+            x_p: sum.x_p,
             wall_s: r.wall_s,
             steps,
             steps_per_s: steps as f64 / r.wall_s,

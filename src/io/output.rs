@@ -25,7 +25,11 @@ pub struct Summary {
 impl Summary {
     /// Indicators of a simulation's record.
     pub fn of(sim: &Simulation) -> Self {
-        let r = &sim.record;
+        Self::of_record(&sim.record)
+    }
+
+    /// Indicators of a recorded window.
+    pub fn of_record(r: &Record) -> Self {
         Self {
             dte: Indicators::of(&r.dte),
             z_p: Indicators::of(&r.coordinate(2)),
