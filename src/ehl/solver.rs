@@ -26,6 +26,21 @@ use std::f64::consts::PI;
 const H_FLOOR: f64 = 1e-9;
 /// Relative (preconditioned) tolerance of the inner GMRES solves of Newton steps.
 const LIN_TOL: f64 = 1e-4;
+/// Transient steps: inner tolerance `min(TRANSIENT_LIN_TOL, TRANSIENT_FORCING * eps_p)` with
+/// `eps_p` the last relative pressure update (a forcing term proportional to the Newton
+/// step, which keeps the local convergence superlinear; steady solves use `1e-2 eps_p`,
+/// at most `LIN_TOL`). Why looser: the warm-started step's Newton iteration is limited by
+/// the pressure spike (contraction ~0.2-0.8 per step even with exact linear solves), so
+/// solving each linearisation to 1e-7 bought nothing. The error this leaves in the final
+/// iterate is the relative linear residual times the last update, below
+/// `TRANSIENT_LIN_TOL * tol_p` = 1e-8 relative: far inside eq. 19's 1e-5.
+/// Measured at the pitch point (dt = 1e-5 s, N = 1024), Newton / GMRES iterations over 30
+/// steps of a sinusoidal load history (0.7 rad per step): 1 % amplitude 115 / 1161 with
+/// the former `1e-2 eps_p` (at most 1e-4), 108 / 878 with this; 5 % amplitude 137 / 1445 ->
+/// 130 / 1055. (The count of a single step is chaotic in round-off: the bench step takes
+/// 5 / 50 or 6 / 50 with either setting.)
+const TRANSIENT_FORCING: f64 = 0.3;
+const TRANSIENT_LIN_TOL: f64 = 1e-3;
 /// A transient step regrids when (current Hertz b)/(state's grid b) leaves this range.
 const REGRID_LO: f64 = 0.6;
 const REGRID_HI: f64 = 1.3;
@@ -1137,12 +1152,13 @@ impl EhlWorkspace {
             }
             // inexact Newton: the linear tolerance tightens with the last pressure update so the
             // final iterate satisfies the discrete equations well beyond eq. 19's 1e-5
-            let lin_tol = (1e-2 * last.0).clamp(1e-8, LIN_TOL);
-            let lin_tol = if lin_tol.is_finite() {
-                lin_tol
+            let (fc, cap) = if pr.q_old.is_some() {
+                (TRANSIENT_FORCING, TRANSIENT_LIN_TOL)
             } else {
-                LIN_TOL
+                (1e-2, LIN_TOL)
             };
+            let lin_tol = (fc * last.0).clamp(1e-8, cap);
+            let lin_tol = if lin_tol.is_finite() { lin_tol } else { cap };
             let (mut li, mut rel) = self.linear_solve(lin_tol, 200);
             if rel > lin_tol && !refactor {
                 if self.build_precond().is_err() {
