@@ -1,6 +1,6 @@
 //! Criterion benchmark of the time loop: one Newmark step and one revolution of the paper
 //! case (2400 rpm, 128 steps per mesh period) with the traditional Hertz contact and with the
-//! TDC map law (the paper map `maps/paper-<hash>.h5`, read from the file when present, else
+//! TDC map law (with the configured film relaxation; the paper map `maps/paper-<hash>.h5`, read from the file when present, else
 //! built in memory, a few minutes). Baselines in the same run: one evaluation of the Hertz mesh
 //! law (the contact work inside a Newton iteration) and the Hertz step and revolution, so the
 //! TDC figures can be read as ratios that do not depend on the machine's load.
@@ -11,7 +11,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use tribogear::config::Config;
 use tribogear::dynamics::laws::{
-    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable,
+    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable, SurrogateFilm,
 };
 use tribogear::dynamics::run::{run, static_start, RunSettings};
 use tribogear::dynamics::{GearMesh, MeshLaw, Newmark};
@@ -68,7 +68,8 @@ fn bench(c: &mut Criterion) {
         MapLookup::new(&map, 2400.0, true, cfg.maps.clamp).unwrap(),
         table,
         None,
-    );
+    )
+    .with_film(SurrogateFilm::from_config(&cfg));
     let mut mesh = GearMesh::new(pair.clone(), tdc, omega, cfg.gear.backlash_m, cm, Some(0));
     let mut st = start;
     nm.initial_acceleration(&plant, &mut mesh, &mut st).unwrap();

@@ -91,6 +91,32 @@ pub struct MapsConfig {
     pub speeds_rpm: Vec<f64>,
     /// Outside the map: clamp to its edge (true) or return an error (false).
     pub clamp: bool,
+    /// Frequency f_ref (Hz) at which each map point also records the film's dynamic
+    /// compliance: the transient tangent compliance after one backward-Euler step of
+    /// 1/(2 pi f_ref) from the steady film (eq. 14's time term). With the quasi-static squeeze
+    /// damping it fixes the film relaxation model of the TDC surrogate
+    /// ([`FilmDynamics::Relaxation`]); choose it inside the band of the DTE's dominant modes.
+    #[serde(default = "default_film_match_frequency_hz")]
+    pub film_match_frequency_hz: f64,
+}
+
+fn default_film_match_frequency_hz() -> f64 {
+    3000.0
+}
+
+/// How the TDC surrogate represents the film's time dependence (eq. 14's squeeze term).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum FilmDynamics {
+    /// A relaxing film: per tooth pair a Maxwell element (spring in series with a dashpot)
+    /// parallel to the steady pair spring, whose low-frequency limit is the quasi-static
+    /// squeeze damper and whose high-frequency stiffness is the film's dynamic compliance at
+    /// `maps.film_match_frequency_hz` (standard-linear-solid fit).
+    #[default]
+    Relaxation,
+    /// The quasi-static (low-frequency) squeeze damper in parallel with the mesh
+    /// (Kelvin-Voigt): over-damps the film above ~1 kHz.
+    QuasiStatic,
 }
 
 /// Involute spur gear pair, standard (unshifted) teeth on a standard centre distance.
@@ -157,6 +183,9 @@ pub struct DynamicsConfig {
     pub torsional_damping_ratio: f64,
     /// Constant Coulomb friction coefficient of the traditional and DDC models.
     pub dry_friction_coefficient: f64,
+    /// Film dynamics of the TDC surrogate.
+    #[serde(default)]
+    pub film_dynamics: FilmDynamics,
 }
 
 /// Operating point.
@@ -534,6 +563,12 @@ impl Config {
         c.real("ehl.tol_pressure", e.tol_pressure, "[1e-14, 1e-2]", "");
         c.real("ehl.tol_load", e.tol_load, "[1e-14, 1e-2]", "");
         c.int("ehl.max_iterations", e.max_iterations, 1, 1_000_000);
+        c.real(
+            "maps.film_match_frequency_hz",
+            self.maps.film_match_frequency_hz,
+            "[10, 1e6]",
+            "Hz",
+        );
         c.int(
             "stiffness.samples_per_mesh",
             self.stiffness.samples_per_mesh,

@@ -1,6 +1,6 @@
 //! The map-based models on the tiny configuration: condition indicators grow with crack
-//! severity (paper figure 9), and the lubricated model's DTE lies below the dry one's (paper
-//! section 4, figure 6). The tiny map is built in-process.
+//! severity (paper figure 9), and the lubricated model's mean DTE lies below the dry one's
+//! (paper section 4, figure 6). The tiny map is built in-process.
 
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::simulate;
@@ -46,10 +46,21 @@ fn indicators_grow_with_crack_and_film_lowers_the_dte() {
         run(&map, ContactModel::Tdc, 0.7),
         run(&map, ContactModel::Ddc, 0.7),
     );
-    assert!(
-        tdc.dte.mean < ddc.dte.mean && tdc.dte.rms < ddc.dte.rms,
-        "{tdc:?} vs {ddc:?}"
-    );
+    // the film reduces the backlash (eq. 2): the mean DTE drops (paper figure 6)
+    assert!(tdc.dte.mean < ddc.dte.mean, "{tdc:?} vs {ddc:?}");
+    // The paper's lower TDC vibration comes with the squeeze film's damping. The quasi-static
+    // squeeze damper reproduces it; the relaxing film (the default, which matches the coupled
+    // transient EHL run: tests/film_relaxation.rs, `tribogear check`) damps less above ~1 kHz,
+    // so its DTE RMS lies above the quasi-static one's (and, with this config's assumed mesh
+    // damping, above DDC's: the paper's RMS ordering is not a robust consequence of the film).
+    let mut qs = tiny();
+    qs.dynamics.film_dynamics = tribogear::config::FilmDynamics::QuasiStatic;
+    qs.simulation.model = ContactModel::Tdc;
+    qs.crack.severity = 0.7;
+    let tdc_qs = Summary::of(&simulate(&qs, Some(&map), |_, _| {}).unwrap());
+    assert!(tdc_qs.dte.rms < ddc.dte.rms, "{tdc_qs:?} vs {ddc:?}");
+    assert!(tdc_qs.dte.rms < tdc.dte.rms, "{tdc_qs:?} vs {tdc:?}");
+    assert!((tdc_qs.dte.mean / tdc.dte.mean - 1.0).abs() < 1e-3);
     // lubricated friction follows the crack-dependent tooth load (paper: OLOA indicators of
     // the TDC model track the crack more strongly than DDC's constant Coulomb friction)
     let (tdc0, ddc0) = (

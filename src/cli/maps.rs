@@ -488,6 +488,8 @@ fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Resu
         amax(&map.tdc[6]),
         amax(&map.ddc[0]),
         kcd_max,
+        amax(&map.tdc[7]),
+        map.tdc[8].iter().fold(0.0f64, |m, c| m.max(1.0 / c)),
     ];
     for (f, s, r) in results {
         let l = r
@@ -512,6 +514,18 @@ fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Resu
         add("h_c_upper", m.h_c_upper_m, l.h_c_upper_m, sc[4]);
         add("mu", m.mu, l.mu.abs(), sc[5]); // the map point holds the signed value
         add("p_max", m.p_max_pa, l.p_max_pa, sc[6]);
+        add(
+            "squeeze",
+            m.squeeze_damping_n_s_per_m,
+            l.squeeze_damping_n_s_per_m,
+            sc[9],
+        );
+        add(
+            "dynamic_k_c",
+            1.0 / m.dynamic_compliance_m_per_n,
+            1.0 / l.dynamic_compliance_m_per_n,
+            sc[10],
+        );
         if let Some(Ok(d)) = r.dry {
             let m = dry.sample(f, s)?;
             add("dry_h0", m.h0_m, d.h0_m, sc[7]);

@@ -2,7 +2,9 @@
 //! contact model (paper section 4), time integration, and the recorded window. The time loop
 //! is generic over the pair law, so every model runs the same monomorphised code.
 
-use super::laws::{mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable};
+use super::laws::{
+    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable, SurrogateFilm,
+};
 use super::mesh::{GearMesh, PairLaw};
 use super::model::{MeshLaw, Plant};
 use super::run::{run, static_start, Record, RunSettings};
@@ -225,7 +227,8 @@ pub fn map_law(
         )?,
         table,
         (!lubricated).then_some(cfg.dynamics.dry_friction_coefficient),
-    ))
+    )
+    .with_film(SurrogateFilm::from_config(cfg)))
 }
 
 /// Run the case of `cfg` (model, crack, speed, torque and window from the config) with the

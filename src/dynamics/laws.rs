@@ -5,7 +5,7 @@
 //! [`HertzLaw`] is the literature's traditional TVMS: k_li in series with the constant Hertz
 //! stiffness, constant Coulomb friction, no film.
 
-use super::mesh::PairLaw;
+use super::mesh::{FilmArm, PairLaw};
 use super::model::{Plant, NDOF};
 use crate::config::Config;
 use crate::geometry::GearPair;
@@ -182,6 +182,8 @@ pub struct MapLaw {
     pub table: StiffnessTable,
     /// Constant friction coefficient (DDC); `None` uses the lubricated map's mu (TDC).
     pub coulomb_mu: Option<f64>,
+    /// Film dynamics of the lubricated law (see [`MapLaw::with_film`]).
+    pub film: SurrogateFilm,
     /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
     /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
     inverse: InverseLaws,
@@ -273,7 +275,40 @@ impl InverseLaws {
     }
 }
 
+/// How a lubricated [`MapLaw`] represents the film's time dependence.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SurrogateFilm {
+    /// The quasi-static squeeze damper c_sq (k_e/k_c)^2 in parallel with the mesh.
+    QuasiStatic,
+    /// A film arm per pair ([`FilmArm::from_film`]) from the map's steady compliance,
+    /// squeeze damping and dynamic compliance, the latter measured with a backward-Euler step
+    /// of `probe_step_s` (s; [`crate::maps::build::film_probe_step_s`]).
+    Relaxation {
+        /// The map's dynamic-compliance probe step t_ref (s).
+        probe_step_s: f64,
+    },
+}
+
+impl SurrogateFilm {
+    /// The configured film dynamics with the map's probe step.
+    pub fn from_config(cfg: &Config) -> Self {
+        match cfg.dynamics.film_dynamics {
+            crate::config::FilmDynamics::QuasiStatic => SurrogateFilm::QuasiStatic,
+            crate::config::FilmDynamics::Relaxation => SurrogateFilm::Relaxation {
+                probe_step_s: crate::maps::build::film_probe_step_s(cfg),
+            },
+        }
+    }
+}
+
 impl MapLaw {
+    /// The same law with the film dynamics `film` (the default of [`MapLaw::new`] is
+    /// [`SurrogateFilm::QuasiStatic`]; only the lubricated map has a film).
+    pub fn with_film(mut self, film: SurrogateFilm) -> Self {
+        self.film = film;
+        self
+    }
+
     /// Law over `lookup` with the structural `table`.
     pub fn new(
         lookup: crate::maps::MapLookup,
@@ -314,6 +349,7 @@ impl MapLaw {
             lookup,
             table,
             coulomb_mu,
+            film: SurrogateFilm::QuasiStatic,
             inverse,
             h_c_max,
             last: std::cell::Cell::new((f64::NAN, f64::NAN, 0.0)),
@@ -380,7 +416,7 @@ impl PairLaw for MapLaw {
     #[inline]
     fn damping(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<f64, String> {
         use crate::maps::lookup::{H0, SQUEEZE};
-        if !self.lookup.lubricated {
+        if !self.lookup.lubricated || self.film != SurrogateFilm::QuasiStatic {
             return Ok(0.0);
         }
         // the film damper sits in parallel with the contact spring, in series with k_li: seen
@@ -389,5 +425,21 @@ impl PairLaw for MapLaw {
         let k_li = self.table.k_li_n_per_m(s_m, cracked);
         let ratio = compliance / (1.0 / k_li + compliance);
         Ok(squeeze * ratio * ratio)
+    }
+
+    #[inline]
+    fn film_arm(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<FilmArm, String> {
+        use crate::maps::lookup::{DYNAMIC_COMPLIANCE, H0, SQUEEZE};
+        let SurrogateFilm::Relaxation { probe_step_s } = self.film else {
+            return Ok(FilmArm::NONE);
+        };
+        if !self.lookup.lubricated {
+            return Ok(FilmArm::NONE);
+        }
+        let [(_, c0), (c_sq, _), (c_ref, _)] =
+            self.lookup
+                .some(force_n, s_m, [H0, SQUEEZE, DYNAMIC_COMPLIANCE]);
+        let k_li = self.table.k_li_n_per_m(s_m, cracked);
+        Ok(FilmArm::from_film(c0, c_sq, c_ref, probe_step_s, k_li))
     }
 }

@@ -21,9 +21,79 @@ pub trait PairLaw {
     /// Central film thickness and the film's upper limit h_c^max of eq. 2 (m); zeros when dry.
     fn film(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<(f64, f64), String>;
     /// Extra damping of the pair seen at the mesh deflection rate (N s/m), e.g. the film's
-    /// squeeze damping; zero by default.
+    /// quasi-static squeeze damping; zero by default.
     fn damping(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<f64, String> {
         Ok(0.0)
+    }
+    /// The pair's film relaxation element (a Maxwell arm parallel to the pair spring);
+    /// none by default.
+    fn film_arm(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<FilmArm, String> {
+        Ok(FilmArm::NONE)
+    }
+}
+
+/// A Maxwell element (spring `stiffness_n_per_m` in series with a dashpot, relaxation time
+/// `relaxation_time_s`) parallel to a tooth pair's steady spring: the pair as a standard
+/// linear solid. Its force F_a obeys dF_a/dt = k_1 d delta/dt - F_a / tau, so a slow
+/// deflection sees the damper eta = k_1 tau (the quasi-static squeeze damping) and a fast one
+/// the extra stiffness k_1 (the film cannot follow). Integrated over a step by the
+/// trapezoidal rule, like Newmark's average acceleration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmArm {
+    /// Spring k_1 (N/m); 0: no arm.
+    pub stiffness_n_per_m: f64,
+    /// Relaxation time tau = eta / k_1 (s).
+    pub relaxation_time_s: f64,
+}
+
+impl FilmArm {
+    /// No film arm.
+    pub const NONE: FilmArm = FilmArm {
+        stiffness_n_per_m: 0.0,
+        relaxation_time_s: f64::INFINITY,
+    };
+
+    /// The arm of a pair whose contact is a relaxing film, from the contact's steady
+    /// compliance `c0` = dh0/dF (m/N, eq. 9), quasi-static squeeze damping `c_sq` (N s/m),
+    /// dynamic compliance `c_ref` (m/N: the tangent compliance of one backward-Euler step of
+    /// `t_ref` s from the steady film) and the structural stiffness `k_li` (N/m, eq. 10) in
+    /// series.
+    ///
+    /// The contact is taken as a standard linear solid, C(s) = c0 - dC s tau / (1 + s tau):
+    /// its low-frequency limit is the quasi-static damper, dC tau = c0^2 c_sq, and a step of
+    /// t_ref sees C(1/t_ref) = c_ref, so tau = c0^2 c_sq / (c0 - c_ref) - t_ref (positive for any
+    /// sum of relaxations). In series with 1/k_li the pair's compliance is C_p0 = 1/k_li + c0
+    /// slowly and C_pi = C_p0 - dC fast; the equivalent parallel (Zener) form has the arm
+    /// k_1 = 1/C_pi - 1/C_p0 and tau_a = tau C_pi / C_p0, so that k_1 tau_a = c_sq (k_e/k_c)^2,
+    /// the quasi-static damper seen at the mesh deflection.
+    pub fn from_film(c0: f64, c_sq: f64, c_ref: f64, t_ref: f64, k_li: f64) -> FilmArm {
+        let d = c0 * c0 * c_sq;
+        let drop = c0 - c_ref;
+        if !(d > 0.0 && drop > 0.0 && t_ref > 0.0 && k_li > 0.0 && d.is_finite()) {
+            return FilmArm::NONE;
+        }
+        let tau = d / drop - t_ref;
+        if !(tau > 0.0 && tau.is_finite()) {
+            return FilmArm::NONE;
+        }
+        // a relaxing part above c0 would mean a negative frozen compliance: keep it below
+        let dc = (d / tau).min(0.95 * c0);
+        let cp0 = 1.0 / k_li + c0;
+        let cpi = cp0 - dc;
+        FilmArm {
+            stiffness_n_per_m: dc / (cpi * cp0),
+            relaxation_time_s: tau * cpi / cp0,
+        }
+    }
+
+    /// Force (N) and d force / d delta (N/m) at the end of a step of `dt_s` that moves the
+    /// deflection from `delta_prev_m` (force `f_prev_n`) to `delta_m` (trapezoidal rule).
+    #[inline(always)]
+    pub fn step(&self, dt_s: f64, f_prev_n: f64, delta_prev_m: f64, delta_m: f64) -> (f64, f64) {
+        let h = 0.5 * dt_s / self.relaxation_time_s;
+        let g = 1.0 / (1.0 + h);
+        let k = g * self.stiffness_n_per_m;
+        (g * (1.0 - h) * f_prev_n + k * (delta_m - delta_prev_m), k)
     }
 }
 
@@ -39,6 +109,12 @@ struct Slot {
     tooth: u32,
     /// the pair law's extra damping (N s/m) at the previous step's force
     extra_damping: f64,
+    /// the pair's film arm at the previous step's force
+    arm: FilmArm,
+    /// arm force (N) and pair deflection (m) at the end of the previous step (NaN deflection:
+    /// the run's first step, where the arm starts relaxed)
+    arm_f_prev: f64,
+    arm_delta_prev: f64,
     /// friction coefficient at the step's first iterate (see `PairLaw::friction`)
     mu: f64,
     /// central film and eq. 2's h_c^max at the step's first iterate (m)
@@ -52,6 +128,10 @@ pub struct MeshMemory {
     film_upper_m: f64,
     film_upper_pending_m: f64,
     last_force: [(u32, f64); 2],
+    last_arm: [(u32, f64); 2],
+    last_delta_m: f64,
+    t_prepared_s: f64,
+    arm_dt_s: f64,
 }
 
 /// Gear mesh over a pair law `P`.
@@ -86,6 +166,16 @@ pub struct GearMesh<P> {
     /// (pinion tooth, |tooth force| (N)) of the latest evaluation per slot: the pair law's
     /// force-dependent damping is evaluated at the previous step's force (lagged one step).
     last_force: [(u32, f64); 2],
+    /// (pinion tooth, film arm force (N)) of the latest evaluation per slot, and the mesh
+    /// deflection |delta| (m) it had (NaN before the first): where the next step's arm update
+    /// starts. A pair entering contact starts from no arm force at the previous deflection
+    /// (all pairs share the mesh deflection, eq. 12), so its film resists the deflection's
+    /// change, not the deflection it enters at.
+    last_arm: [(u32, f64); 2],
+    last_delta_m: f64,
+    /// Time of the latest `prepare` (s; NaN before the first) and the step it made (s).
+    t_prepared_s: f64,
+    arm_dt_s: f64,
     /// Whether friction and film still have to be evaluated in this step.
     friction_pending: bool,
 }
@@ -113,6 +203,10 @@ impl<P: PairLaw> GearMesh<P> {
             film_upper_m: 0.0,
             film_upper_pending_m: 0.0,
             last_force: [(u32::MAX, 0.0); 2],
+            last_arm: [(u32::MAX, 0.0); 2],
+            last_delta_m: f64::NAN,
+            t_prepared_s: f64::NAN,
+            arm_dt_s: 0.0,
             friction_pending: true,
         }
     }
@@ -149,6 +243,10 @@ impl<P: PairLaw> GearMesh<P> {
             film_upper_m: self.film_upper_m,
             film_upper_pending_m: self.film_upper_pending_m,
             last_force: self.last_force,
+            last_arm: self.last_arm,
+            last_delta_m: self.last_delta_m,
+            t_prepared_s: self.t_prepared_s,
+            arm_dt_s: self.arm_dt_s,
         }
     }
 
@@ -157,6 +255,10 @@ impl<P: PairLaw> GearMesh<P> {
         self.film_upper_m = m.film_upper_m;
         self.film_upper_pending_m = m.film_upper_pending_m;
         self.last_force = m.last_force;
+        self.last_arm = m.last_arm;
+        self.last_delta_m = m.last_delta_m;
+        self.t_prepared_s = m.t_prepared_s;
+        self.arm_dt_s = m.arm_dt_s;
     }
 
     /// Load sharing at a positive deflection: forces and slopes per slot.
@@ -172,6 +274,15 @@ impl<P: PairLaw> GearMesh<P> {
     }
 }
 
+/// The value remembered for pinion tooth `tooth`, 0 if it was not in contact.
+#[inline(always)]
+fn of_tooth(memory: &[(u32, f64); 2], tooth: u32) -> f64 {
+    memory
+        .iter()
+        .find(|(t, _)| *t == tooth)
+        .map_or(0.0, |x| x.1)
+}
+
 impl<P: PairLaw> MeshLaw for GearMesh<P> {
     #[inline(always)]
     fn prepare(&mut self, t_s: f64) -> Result<(), String> {
@@ -179,6 +290,11 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         let pairs = self.pair.pairs_in_contact(theta);
         // eq. 2's film reduction of the backlash, from the previous step's converged state
         self.film_upper_m = self.film_upper_pending_m;
+        // the film arms start from the previous step's end; a first call (or a restart at an
+        // earlier time, a new run on the same mesh) starts them relaxed
+        let first = self.t_prepared_s.is_nan() || t_s < self.t_prepared_s;
+        self.arm_dt_s = if first { 0.0 } else { t_s - self.t_prepared_s };
+        self.t_prepared_s = t_s;
         self.friction_pending = true;
         for (slot, p) in self.slots.iter_mut().zip(pairs.iter()) {
             *slot = match p {
@@ -187,12 +303,10 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                     let (rho_p, rho_g) = self.pair.curvature_radii_m(p.s_m);
                     let kin = self.pair.kinematics(p.s_m, self.omega_pinion_rad_s);
                     let cracked = self.cracked_tooth == Some(p.pinion_tooth);
-                    let last = self
-                        .last_force
-                        .iter()
-                        .find(|(t, _)| *t == p.pinion_tooth)
-                        .map(|x| x.1)
-                        .unwrap_or(0.0);
+                    let last = of_tooth(&self.last_force, p.pinion_tooth);
+                    // a pair entering contact brings an unloaded film
+                    let arm_f_prev = of_tooth(&self.last_arm, p.pinion_tooth);
+                    let arm_delta_prev = if first { f64::NAN } else { self.last_delta_m };
                     Some(Slot {
                         s_m: p.s_m,
                         cracked,
@@ -207,6 +321,9 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                         },
                         tooth: p.pinion_tooth,
                         extra_damping: self.law.damping(p.s_m, cracked, last)?,
+                        arm: self.law.film_arm(p.s_m, cracked, last)?,
+                        arm_f_prev,
+                        arm_delta_prev,
                         mu: 0.0,
                         h_c: 0.0,
                         h_up: 0.0,
@@ -232,11 +349,36 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         }
         let delta = self.deflection_m(eps_m);
         if delta == 0.0 {
-            // teeth apart: no force; the last film estimate is kept for the re-contact
+            // teeth apart: no force, the films unload; the last film estimate is kept for
+            // the re-contact
+            self.last_arm = [(u32::MAX, 0.0); 2];
+            self.last_delta_m = 0.0;
             return Ok(ev);
         }
         let sign = delta.signum();
-        let forces = self.pair_forces(delta.abs())?;
+        let mut forces = self.pair_forces(delta.abs())?;
+        // film arms (standard-linear-solid pairs) add to the steady springs
+        for ((f, a), slot) in forces
+            .iter_mut()
+            .zip(self.last_arm.iter_mut())
+            .zip(self.slots.iter())
+        {
+            let Some(sl) = slot else {
+                *a = (u32::MAX, 0.0);
+                continue;
+            };
+            let mut fa = 0.0;
+            if sl.arm.stiffness_n_per_m > 0.0 && !sl.arm_delta_prev.is_nan() {
+                let (fv, kv) =
+                    sl.arm
+                        .step(self.arm_dt_s, sl.arm_f_prev, sl.arm_delta_prev, delta.abs());
+                fa = fv;
+                f.0 += fv;
+                f.1 += kv;
+            }
+            *a = (sl.tooth, fa);
+        }
+        self.last_delta_m = delta.abs();
         let k_total: f64 = forces.iter().map(|f| f.1).sum();
         let f_el: f64 = forces.iter().map(|f| f.0).sum();
         // damping ramped in over damping_ramp_m (continuity at first contact)

@@ -245,15 +245,14 @@ impl Newmark {
                 next = 0.5 * (lo + hi);
             }
             let step = next - eps;
-            eps = next;
             if step.abs() <= self.tol_m {
-                break law
-                    .evaluate(eps, epsdot_hat + c1 * (eps - eps_hat))
-                    .map_err(|m| DynamicsError::Contact {
-                        time_s: t_new,
-                        message: m,
-                    })?;
+                // converged: the forces of this iterate stand for the next one, which is within
+                // the tolerance (an extra evaluation there would change them by about
+                // k tol_m ~ 1e-4 N, 1e-8 of the load, at a third of the step's cost); the state
+                // below is recovered from these forces, so it satisfies the step equation
+                break ev;
             }
+            eps = next;
             if iterations >= self.max_iter {
                 return Err(DynamicsError::NotConverged {
                     time_s: t_new,

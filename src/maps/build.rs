@@ -29,6 +29,10 @@ pub struct LubricatedPoint {
     pub p_max_pa: f64,
     /// Squeeze damping (N s/m).
     pub squeeze_damping_n_s_per_m: f64,
+    /// Dynamic compliance (m/N): the transient tangent compliance dh0/dF after one
+    /// backward-Euler step of t_ref = 1/(2 pi f_ref) from this steady film
+    /// (`maps.film_match_frequency_hz`); between the frozen-film and the steady compliance.
+    pub dynamic_compliance_m_per_n: f64,
     /// Final eq.-19 pressure residual.
     pub residual_p: f64,
     /// Final eq.-19 load residual.
@@ -67,6 +71,8 @@ pub struct PointSolver {
     contact: GearContact,
     lub: Lubricant,
     settings: crate::ehl::SolverSettings,
+    /// Step of the dynamic-compliance probe, 1/(2 pi f_ref) (s).
+    film_probe_step_s: f64,
 }
 
 impl PointSolver {
@@ -76,6 +82,7 @@ impl PointSolver {
             contact: GearContact::new(cfg, pair),
             lub: lubricant(cfg),
             settings: solver_settings(cfg),
+            film_probe_step_s: film_probe_step_s(cfg),
         }
     }
 
@@ -83,6 +90,13 @@ impl PointSolver {
     pub fn workspace(&self) -> EhlWorkspace {
         EhlWorkspace::new(&self.settings).expect("validated config gives valid EHL settings")
     }
+}
+
+/// Step of the film's dynamic-compliance probe, t_ref = 1/(2 pi f_ref) (s): a backward-Euler
+/// step of t_ref sees the film as a first-order relaxation sees a harmonic load at f_ref
+/// (resolvent at the real Laplace variable 1/t_ref).
+pub fn film_probe_step_s(cfg: &Config) -> f64 {
+    1.0 / (2.0 * std::f64::consts::PI * cfg.maps.film_match_frequency_hz)
 }
 
 /// Solve grid point `index` of `grid`. The lubricated domain is widened where the inlet
@@ -108,7 +122,19 @@ pub fn solve_point(
     }
     let lubricated = ws
         .solve_steady(&c, &solver.lub)
-        .map(|s| LubricatedPoint {
+        .and_then(|s| {
+            // the film's dynamic compliance: one transient step of t_ref from the steady film
+            // at the same load (the step's tangent compliance; no load change, so Newton starts
+            // converged and the cost is about one linear solve)
+            let (d, _) = ws.solve_transient(
+                &c,
+                &solver.lub,
+                &s.transient_state(),
+                solver.film_probe_step_s,
+            )?;
+            Ok((s, d.compliance_m_per_n))
+        })
+        .map(|(s, dynamic)| LubricatedPoint {
             h0_m: s.h0_m,
             compliance_m_per_n: s.compliance_m_per_n,
             h_c_m: s.h_c_m,
@@ -120,6 +146,7 @@ pub fn solve_point(
             mu: s.friction_force_n / c.force_n,
             p_max_pa: s.p_max_pa,
             squeeze_damping_n_s_per_m: s.squeeze_damping_n_s_per_m,
+            dynamic_compliance_m_per_n: dynamic,
             residual_p: s.residual_p,
             residual_w: s.residual_w,
             iterations: s.iterations as i64,

@@ -12,7 +12,7 @@
 use super::store::{ContactMap, MapError};
 
 /// Quantities stored per node.
-const NQ: usize = 8;
+const NQ: usize = 9;
 /// Quantity index: rigid-body approach h0 (m); its load derivative is the compliance.
 pub const H0: usize = 0;
 /// Quantity index: central film (m).
@@ -25,6 +25,8 @@ const P_MAX: usize = 5;
 /// Quantity index: squeeze damping (N s/m).
 pub const SQUEEZE: usize = 6;
 const COMPLIANCE: usize = 7;
+/// Quantity index: the film's dynamic compliance at the map's reference frequency (m/N).
+pub const DYNAMIC_COMPLIANCE: usize = 8;
 
 /// Everything the map says about one tooth-pair contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +49,8 @@ pub struct ContactSample {
     pub p_max_pa: f64,
     /// Squeeze damping (N s/m); 0 for the dry map.
     pub squeeze_damping_n_s_per_m: f64,
+    /// Dynamic compliance at the map's `film_match_frequency_hz` (m/N); 0 for the dry map.
+    pub dynamic_compliance_m_per_n: f64,
 }
 
 /// Interpolating view of one speed of a map, lubricated or dry.
@@ -162,6 +166,7 @@ impl MapLookup {
                     v[MU] = at(5);
                     v[P_MAX] = at(6);
                     v[SQUEEZE] = at(7);
+                    v[DYNAMIC_COMPLIANCE] = at(8);
                 } else {
                     let di = j * np + k;
                     v[H0] = map.ddc[0][di];
@@ -302,7 +307,7 @@ impl MapLookup {
         let t = ((u - self.u[j]) / h).clamp(0.0, 1.0);
         let mut out = [0.0; NQ];
         let mut dout = [0.0; NQ];
-        for q in [H0, H_C, H_MIN, H_UP, MU, P_MAX, SQUEEZE] {
+        for q in [H0, H_C, H_MIN, H_UP, MU, P_MAX, SQUEEZE, DYNAMIC_COMPLIANCE] {
             let (v0, d0) = self.column(k, j, t, h, q);
             let (v1, d1) = self.column(k + 1, j, t, h, q);
             out[q] = v0 + ws * (v1 - v0);
@@ -332,6 +337,7 @@ impl MapLookup {
             dmu_df_per_n: mu_sign * dmu,
             p_max_pa: out[P_MAX],
             squeeze_damping_n_s_per_m: out[SQUEEZE],
+            dynamic_compliance_m_per_n: out[DYNAMIC_COMPLIANCE],
         })
     }
 }
@@ -421,7 +427,7 @@ impl MapLookup {
         j
     }
 
-    /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE) at (`force_n`, `s_m`),
+    /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at (`force_n`, `s_m`),
     /// both clamped to the map (h0 continues linearly in load with its edge slope): the
     /// time loop's cheap path, one logarithm and two Horner cubics per quantity. Range
     /// checks are the caller's ([`Self::sample`] does them).

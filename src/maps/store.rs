@@ -75,7 +75,7 @@ pub enum MapError {
 }
 
 /// Names, units and meaning of the lubricated contact datasets, in storage order.
-pub const TDC_FIELDS: [(&str, &str); 11] = [
+pub const TDC_FIELDS: [(&str, &str); 12] = [
     ("h0", "m"),
     ("compliance", "m/N"),
     ("h_c", "m"),
@@ -84,6 +84,7 @@ pub const TDC_FIELDS: [(&str, &str); 11] = [
     ("mu", "1"),
     ("p_max", "Pa"),
     ("squeeze_damping", "N s/m"),
+    ("dynamic_compliance", "m/N"),
     ("residual_p", "1"),
     ("residual_w", "1"),
     ("iterations", "1"),
@@ -140,8 +141,9 @@ pub struct ContactMap {
 /// physics hash. Bump it whenever a solver change alters map contents.
 /// 1 (absent): up to the dry compliance by finite differences and the film-constant Eyring
 /// viscosity. 2: dry contact on its own self-similar grid with the exact compliance; exact
-/// Ree-Eyring generalized Reynolds flow and shear stress.
-pub const EHL_SOLVER_REVISION: i64 = 2;
+/// Ree-Eyring generalized Reynolds flow and shear stress. 3: the film's dynamic compliance
+/// (`dynamic_compliance`) is tabulated.
+pub const EHL_SOLVER_REVISION: i64 = 3;
 
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
 /// (gear, material, lubricant, EHL settings, map axes, the crack's shape, the torque that
@@ -307,6 +309,7 @@ impl ContactMap {
                     p.mu,
                     p.p_max_pa,
                     p.squeeze_damping_n_s_per_m,
+                    p.dynamic_compliance_m_per_n,
                     p.residual_p,
                     p.residual_w,
                     p.iterations as f64,
