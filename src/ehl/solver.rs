@@ -329,8 +329,25 @@ fn argmax(a: &[f64]) -> usize {
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
+/// Dot product with eight independent partial sums (a single running sum is one long chain
+/// of dependent additions: ~4 cycles per element at the Krylov vectors' length 2N).
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])) + tail
 }
 
 /// Reusable solver workspace: grid, DC-FFT plans, Jacobian/preconditioner storage and Krylov
@@ -1070,12 +1087,18 @@ impl EhlWorkspace {
                 let r = 2 * i;
                 if i == 0 || i == n - 1 || act[i] {
                     out[r] = v[r];
-                } else {
+                } else if i >= 2 {
+                    // columns (P, H) of nodes i-2 ..= i+1, without per-entry bounds tests
+                    let w = &v[r - 4..r + 4];
+                    let (a, b) = (&jp[i], &jh[i]);
                     let mut s = 0.0;
                     for k in 0..4 {
-                        if i + k < 2 || i + k - 2 >= n {
-                            continue;
-                        }
+                        s += a[k] * w[2 * k] + b[k] * w[2 * k + 1];
+                    }
+                    out[r] = s;
+                } else {
+                    let mut s = 0.0;
+                    for k in 1..4 {
                         let j = i + k - 2;
                         s += jp[i][k] * v[2 * j] + jh[i][k] * v[2 * j + 1];
                     }
@@ -1490,20 +1513,37 @@ fn apply_prec(
 }
 
 fn v1_dot(dx: f64, x: &[f64]) -> f64 {
-    let n = x.len() / 2;
-    let mut s = 0.0;
-    for j in 0..n {
-        s += x[2 * j];
+    // four partial sums (see `dot`) over the pressure entries
+    let mut acc = [0.0f64; 4];
+    let c = x.chunks_exact(8);
+    let mut tail = 0.0;
+    for (j, v) in c.remainder().iter().enumerate() {
+        if j % 2 == 0 {
+            tail += v;
+        }
     }
-    dx * s - x[1]
+    for q in c {
+        for k in 0..4 {
+            acc[k] += q[2 * k];
+        }
+    }
+    dx * ((acc[0] + acc[1]) + (acc[2] + acc[3]) + tail) - x[1]
 }
 
 fn v2_dot(v2p: &[f64], x: &[f64]) -> f64 {
-    let mut s = 0.0;
-    for (j, v) in v2p.iter().enumerate() {
-        s += v * x[2 * j];
+    let n = v2p.len();
+    let mut acc = [0.0f64; 4];
+    let m = n - n % 4;
+    for j in (0..m).step_by(4) {
+        for k in 0..4 {
+            acc[k] += v2p[j + k] * x[2 * (j + k)];
+        }
     }
-    s - x[1]
+    let mut tail = 0.0;
+    for j in m..n {
+        tail += v2p[j] * x[2 * j];
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail - x[1]
 }
 
 #[cfg(test)]
