@@ -90,7 +90,7 @@ fn film_arm_step_is_second_order_against_the_exact_response() {
 
 /// The physics: a harmonic load F0 (1 + 3 % sin w t) on the transient EHL solver (eq. 14 with
 /// its squeeze term, backward Euler) at the paper gear's s = 14.9 mm, 9 kN, 2400 rpm. Its
-/// dynamic compliance h0/F at 1680 Hz (f_mesh 1.5) and 3376 Hz (the dominant DTE mode, see
+/// dynamic compliance h0/F at 1680 Hz (the mesh frequency) and 3376 Hz (the dominant DTE mode, see
 /// `tribogear modes`) is reproduced by the standard linear solid fitted from the solver's
 /// own steady compliance, quasi-static damping and 3 kHz dynamic compliance (what `maps build`
 /// stores and FilmArm uses): magnitude within 2 %, loss angle within 0.6 deg (measured: 0.2 %

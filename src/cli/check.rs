@@ -39,8 +39,9 @@ pub struct Args {
     tol: f64,
     /// Film of the coupled window: transient (the paper's eq. 14 with its squeeze term), or
     /// the diagnostics steady (a steady solve per step, no squeeze) and steady-damped (steady
-    /// plus the surrogate's quasi-static squeeze damper: the surrogate's own model solved
-    /// exactly, so its gap to the surrogate is the map's interpolation error alone).
+    /// plus the quasi-static squeeze damper, against a surrogate with
+    /// film_dynamics = "quasi-static": that surrogate's model solved exactly, so their gap is
+    /// the map's interpolation error alone).
     #[arg(long, value_enum, default_value = "transient")]
     film: FilmArg,
     /// Write both windows as HDF5 (groups surrogate/ and coupled/).

@@ -46,10 +46,11 @@ pub enum FilmModel {
     #[default]
     Transient,
     /// Diagnostics: a steady EHL solve per pair and step (no film history), with the
-    /// quasi-static squeeze damper of the surrogate (`squeeze_damper`) or none. With the
-    /// damper this is the surrogate's model solved exactly, so its distance to the surrogate
-    /// is the map's interpolation error alone, and its distance to the transient run is the
-    /// error of the surrogate's squeeze model.
+    /// quasi-static squeeze damper (`squeeze_damper`) or none. With the damper this is the
+    /// quasi-static surrogate's model (`dynamics.film_dynamics = "quasi-static"`, which the
+    /// surrogate window then uses) solved exactly, so its distance to the surrogate is the
+    /// map's interpolation error alone, and its distance to the transient run is the error of
+    /// the quasi-static squeeze model.
     QuasiSteady {
         /// Add the film's quasi-static squeeze damping, as the surrogate does.
         squeeze_damper: bool,
@@ -444,8 +445,19 @@ pub fn check(
     let plant = &cs.plant;
     let nm = Newmark::new(plant, dt);
 
-    // surrogate: start-up transient (discarded), then the window
-    let law = map_law(cfg, map, cs.table.clone(), lubricated)?;
+    // surrogate: start-up transient (discarded), then the window. Against the quasi-steady
+    // damped diagnostic the surrogate uses the same film model (the quasi-static damper), so
+    // that their gap is the maps' alone.
+    let law = if cs_settings.film
+        == (FilmModel::QuasiSteady {
+            squeeze_damper: true,
+        }) {
+        let mut qs = cfg.clone();
+        qs.dynamics.film_dynamics = crate::config::FilmDynamics::QuasiStatic;
+        map_law(&qs, map, cs.table.clone(), lubricated)?
+    } else {
+        map_law(cfg, map, cs.table.clone(), lubricated)?
+    };
     let lookup: MapLookup = law.lookup.clone();
     let mut mesh = cs.mesh(cfg, law);
     let mut state = static_start(plant, cs.k_mean_n_per_m, b);

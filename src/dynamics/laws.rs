@@ -183,7 +183,15 @@ pub struct MapLaw {
     /// Constant friction coefficient (DDC); `None` uses the lubricated map's mu (TDC).
     pub coulomb_mu: Option<f64>,
     /// Film dynamics of the lubricated law (see [`MapLaw::with_film`]).
-    pub film: SurrogateFilm,
+    film: SurrogateFilm,
+    /// Film arms at the map nodes for [`SurrogateFilm::Relaxation`]: per law (laid out as the
+    /// inverse laws) and load node, (k_1 (N/m), eta = k_1 tau (N s/m)), interpolated
+    /// bilinearly in (ln F, s). They are evaluated once per step at the previous step's force,
+    /// so tabulating them at the nodes costs no accuracy that matters and saves the per-step
+    /// map lookups; both stay finite (zero) where a node has no arm.
+    arms: Vec<[f64; 2]>,
+    /// ln of the load nodes (uniform for the geometric load axis), for `arms`.
+    ln_loads: Vec<f64>,
     /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
     /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
     inverse: InverseLaws,
@@ -305,8 +313,38 @@ impl MapLaw {
     /// The same law with the film dynamics `film` (the default of [`MapLaw::new`] is
     /// [`SurrogateFilm::QuasiStatic`]; only the lubricated map has a film).
     pub fn with_film(mut self, film: SurrogateFilm) -> Self {
+        use crate::maps::lookup::{DYNAMIC_COMPLIANCE, H0, SQUEEZE};
         self.film = film;
+        self.arms.clear();
+        if let (SurrogateFilm::Relaxation { probe_step_s }, true) = (film, self.lookup.lubricated) {
+            let lk = &self.lookup;
+            for c in 0..2 {
+                for (k, &s) in lk.positions_m().iter().enumerate() {
+                    let k_li = self.table.k_li_n_per_m(s, c == 1);
+                    for j in 0..lk.load_nodes() {
+                        let arm = FilmArm::from_film(
+                            lk.node(k, j, H0).2,
+                            lk.node(k, j, SQUEEZE).1,
+                            lk.node(k, j, DYNAMIC_COMPLIANCE).1,
+                            probe_step_s,
+                            k_li,
+                        );
+                        let k1 = arm.stiffness_n_per_m;
+                        self.arms.push(if k1 > 0.0 {
+                            [k1, k1 * arm.relaxation_time_s]
+                        } else {
+                            [0.0, 0.0]
+                        });
+                    }
+                }
+            }
+        }
         self
+    }
+
+    /// The law's film dynamics.
+    pub fn film(&self) -> SurrogateFilm {
+        self.film
     }
 
     /// Law over `lookup` with the structural `table`.
@@ -343,6 +381,7 @@ impl MapLaw {
                 inverse.push(&delta, &force, &k_e);
             }
         }
+        let ln_loads = (0..nl).map(|j| lookup.node(0, j, H0).0.ln()).collect();
         Self {
             f_max: lookup.load_range_n().1,
             clamps: lookup.clamps(),
@@ -350,6 +389,8 @@ impl MapLaw {
             table,
             coulomb_mu,
             film: SurrogateFilm::QuasiStatic,
+            arms: Vec::new(),
+            ln_loads,
             inverse,
             h_c_max,
             last: std::cell::Cell::new((f64::NAN, f64::NAN, 0.0)),
@@ -429,17 +470,38 @@ impl PairLaw for MapLaw {
 
     #[inline]
     fn film_arm(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<FilmArm, String> {
-        use crate::maps::lookup::{DYNAMIC_COMPLIANCE, H0, SQUEEZE};
-        let SurrogateFilm::Relaxation { probe_step_s } = self.film else {
-            return Ok(FilmArm::NONE);
-        };
-        if !self.lookup.lubricated {
+        if self.arms.is_empty() {
             return Ok(FilmArm::NONE);
         }
-        let [(_, c0), (c_sq, _), (c_ref, _)] =
-            self.lookup
-                .some(force_n, s_m, [H0, SQUEEZE, DYNAMIC_COMPLIANCE]);
-        let k_li = self.table.k_li_n_per_m(s_m, cracked);
-        Ok(FilmArm::from_film(c0, c_sq, c_ref, probe_step_s, k_li))
+        let (k, w) = self.lookup.position_cell(s_m);
+        let u = &self.ln_loads;
+        let nl = u.len();
+        let last = nl - 2;
+        // load cell of ln F, clamped to the axis (a first guess from the uniform spacing)
+        let x = force_n.max(f64::MIN_POSITIVE).ln().clamp(u[0], u[nl - 1]);
+        let mut j = (((x - u[0]) / (u[nl - 1] - u[0]) * (nl - 1) as f64) as usize).min(last);
+        while j > 0 && u[j] > x {
+            j -= 1;
+        }
+        while j < last && u[j + 1] <= x {
+            j += 1;
+        }
+        let t = (x - u[j]) / (u[j + 1] - u[j]);
+        let l = (cracked as usize * self.h_c_max.len() + k) * nl + j;
+        let a = &self.arms;
+        let mix = |i: usize| {
+            let at = |n: usize| a[n][i] + t * (a[n + 1][i] - a[n][i]);
+            let (v0, v1) = (at(l), at(l + nl));
+            v0 + w * (v1 - v0)
+        };
+        let (k1, eta) = (mix(0), mix(1));
+        Ok(if k1 > 0.0 && eta > 0.0 {
+            FilmArm {
+                stiffness_n_per_m: k1,
+                relaxation_time_s: eta / k1,
+            }
+        } else {
+            FilmArm::NONE
+        })
     }
 }
