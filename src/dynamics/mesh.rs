@@ -90,10 +90,18 @@ impl FilmArm {
     /// deflection from `delta_prev_m` (force `f_prev_n`) to `delta_m` (trapezoidal rule).
     #[inline(always)]
     pub fn step(&self, dt_s: f64, f_prev_n: f64, delta_prev_m: f64, delta_m: f64) -> (f64, f64) {
+        let (f0, k) = self.step_line(dt_s, f_prev_n, delta_prev_m);
+        (f0 + k * delta_m, k)
+    }
+
+    /// [`FilmArm::step`] as the line F = f0 + k delta of the step's end deflection: (f0 (N),
+    /// k (N/m)), so a Newton iteration pays one multiply-add per pair.
+    #[inline(always)]
+    pub fn step_line(&self, dt_s: f64, f_prev_n: f64, delta_prev_m: f64) -> (f64, f64) {
         let h = 0.5 * dt_s / self.relaxation_time_s;
         let g = 1.0 / (1.0 + h);
         let k = g * self.stiffness_n_per_m;
-        (g * (1.0 - h) * f_prev_n + k * (delta_m - delta_prev_m), k)
+        (g * (1.0 - h) * f_prev_n - k * delta_prev_m, k)
     }
 }
 
@@ -109,12 +117,10 @@ struct Slot {
     tooth: u32,
     /// the pair law's extra damping (N s/m) at the previous step's force
     extra_damping: f64,
-    /// the pair's film arm at the previous step's force
-    arm: FilmArm,
-    /// arm force (N) and pair deflection (m) at the end of the previous step (NaN deflection:
-    /// the run's first step, where the arm starts relaxed)
-    arm_f_prev: f64,
-    arm_delta_prev: f64,
+    /// the pair's film arm over this step ([`FilmArm::step_line`] from the previous step's
+    /// end, its parameters at the previous step's force): force f0 + k delta; (0, 0) without
+    /// an arm and in the run's first step, where the arm starts relaxed
+    arm_line: (f64, f64),
     /// friction coefficient at the step's first iterate (see `PairLaw::friction`)
     mu: f64,
     /// central film and eq. 2's h_c^max at the step's first iterate (m)
@@ -131,7 +137,6 @@ pub struct MeshMemory {
     last_arm: [(u32, f64); 2],
     last_delta_m: f64,
     t_prepared_s: f64,
-    arm_dt_s: f64,
 }
 
 /// Gear mesh over a pair law `P`.
@@ -173,9 +178,8 @@ pub struct GearMesh<P> {
     /// change, not the deflection it enters at.
     last_arm: [(u32, f64); 2],
     last_delta_m: f64,
-    /// Time of the latest `prepare` (s; NaN before the first) and the step it made (s).
+    /// Time of the latest `prepare` (s; NaN before the first).
     t_prepared_s: f64,
-    arm_dt_s: f64,
     /// Whether friction and film still have to be evaluated in this step.
     friction_pending: bool,
 }
@@ -206,7 +210,6 @@ impl<P: PairLaw> GearMesh<P> {
             last_arm: [(u32::MAX, 0.0); 2],
             last_delta_m: f64::NAN,
             t_prepared_s: f64::NAN,
-            arm_dt_s: 0.0,
             friction_pending: true,
         }
     }
@@ -246,7 +249,6 @@ impl<P: PairLaw> GearMesh<P> {
             last_arm: self.last_arm,
             last_delta_m: self.last_delta_m,
             t_prepared_s: self.t_prepared_s,
-            arm_dt_s: self.arm_dt_s,
         }
     }
 
@@ -258,7 +260,6 @@ impl<P: PairLaw> GearMesh<P> {
         self.last_arm = m.last_arm;
         self.last_delta_m = m.last_delta_m;
         self.t_prepared_s = m.t_prepared_s;
-        self.arm_dt_s = m.arm_dt_s;
     }
 
     /// Load sharing at a positive deflection: forces and slopes per slot.
@@ -293,7 +294,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         // the film arms start from the previous step's end; a first call (or a restart at an
         // earlier time, a new run on the same mesh) starts them relaxed
         let first = self.t_prepared_s.is_nan() || t_s < self.t_prepared_s;
-        self.arm_dt_s = if first { 0.0 } else { t_s - self.t_prepared_s };
+        let arm_dt_s = if first { 0.0 } else { t_s - self.t_prepared_s };
         self.t_prepared_s = t_s;
         self.friction_pending = true;
         for (slot, p) in self.slots.iter_mut().zip(pairs.iter()) {
@@ -305,8 +306,16 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                     let cracked = self.cracked_tooth == Some(p.pinion_tooth);
                     let last = of_tooth(&self.last_force, p.pinion_tooth);
                     // a pair entering contact brings an unloaded film
-                    let arm_f_prev = of_tooth(&self.last_arm, p.pinion_tooth);
-                    let arm_delta_prev = if first { f64::NAN } else { self.last_delta_m };
+                    let arm = self.law.film_arm(p.s_m, cracked, last)?;
+                    let arm_line = if first || arm.stiffness_n_per_m <= 0.0 {
+                        (0.0, 0.0)
+                    } else {
+                        arm.step_line(
+                            arm_dt_s,
+                            of_tooth(&self.last_arm, p.pinion_tooth),
+                            self.last_delta_m,
+                        )
+                    };
                     Some(Slot {
                         s_m: p.s_m,
                         cracked,
@@ -321,9 +330,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                         },
                         tooth: p.pinion_tooth,
                         extra_damping: self.law.damping(p.s_m, cracked, last)?,
-                        arm: self.law.film_arm(p.s_m, cracked, last)?,
-                        arm_f_prev,
-                        arm_delta_prev,
+                        arm_line,
                         mu: 0.0,
                         h_c: 0.0,
                         h_up: 0.0,
@@ -367,15 +374,10 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                 *a = (u32::MAX, 0.0);
                 continue;
             };
-            let mut fa = 0.0;
-            if sl.arm.stiffness_n_per_m > 0.0 && !sl.arm_delta_prev.is_nan() {
-                let (fv, kv) =
-                    sl.arm
-                        .step(self.arm_dt_s, sl.arm_f_prev, sl.arm_delta_prev, delta.abs());
-                fa = fv;
-                f.0 += fv;
-                f.1 += kv;
-            }
+            let (f0, k) = sl.arm_line;
+            let fa = f0 + k * delta.abs();
+            f.0 += fa;
+            f.1 += k;
             *a = (sl.tooth, fa);
         }
         self.last_delta_m = delta.abs();
