@@ -3,10 +3,12 @@
 //! The coupled run is the reference: it solves the contact of every pair in every step. The
 //! surrogate differs from it by the map's resolution (interpolation in load and position,
 //! including the position blending of the pair law) and, lubricated, by replacing the
-//! transient squeeze film with the quasi-static squeeze damper. So: (1) refining the map
+//! transient squeeze film with a relaxing film element per pair (or, optionally, the
+//! quasi-static squeeze damper, which fits it worse). So: (1) refining the map
 //! must bring the surrogate closer to the coupled run; (2) the coupled run's own iteration
 //! must converge (a tighter tolerance changes nothing visible); (3) the coupled run, slower
-//! per step by orders of magnitude, is what the surrogate saves.
+//! per step by orders of magnitude, is what the surrogate saves; (4) the relaxing film is
+//! closer to the coupled run than the damper.
 
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings};
@@ -102,4 +104,27 @@ fn check_refuses_models_without_a_coupled_counterpart() {
     let map = ContactMap::build_in_memory(&tiny(ContactModel::Tdc, 5), Some(&[])).unwrap();
     let err = check(&cfg, &map, &settings(1.0, 1e-5), |_, _| {}).unwrap_err();
     assert!(err.to_string().contains("tdc and ddc"), "{err}");
+}
+
+/// The relaxing film (the default surrogate) follows the coupled transient film more closely
+/// than the quasi-static squeeze damper, which over-damps it above ~1 kHz (paper case: DTE RMS
+/// gap 0.09 % against 2.6 %, `tribogear check`; here on the tiny map).
+#[test]
+fn relaxing_film_surrogate_is_closer_to_the_transient_film_than_the_damper() {
+    let cfg = tiny(ContactModel::Tdc, 9);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let relax = check(&cfg, &map, &settings(2.0, 1e-5), |_, _| {}).unwrap();
+    let mut qs = cfg.clone();
+    qs.dynamics.film_dynamics = tribogear::config::FilmDynamics::QuasiStatic;
+    let damper = check(&qs, &map, &settings(2.0, 1e-5), |_, _| {}).unwrap();
+    // the coupled runs are the same model from the same kind of start
+    let (r, d) = (
+        CheckDiff::of(&relax.surrogate.record, &relax.coupled.record),
+        CheckDiff::of(&damper.surrogate.record, &damper.coupled.record),
+    );
+    eprintln!("relaxation {r:#?}\nquasi-static {d:#?}");
+    // measured: RMS 0.88 % vs 2.09 %, p2p 0.65 % vs 2.31 %, max gap 1.6 % vs 2.0 % of p2p
+    assert!(r.dte_rms_rel < d.dte_rms_rel, "rms {r:?} vs {d:?}");
+    assert!(r.dte_peak_to_peak_rel < d.dte_peak_to_peak_rel);
+    assert!(r.dte_max_abs_over_p2p < d.dte_max_abs_over_p2p);
 }
