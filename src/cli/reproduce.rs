@@ -88,6 +88,9 @@ struct StudySummary {
     stiffness_healthy_mean_n_per_m: f64,
     stiffness_cracked_min_n_per_m: f64,
     runs: Vec<ModelRun>,
+    /// DTE of the TDC model at the worst crack with the quasi-static squeeze damper
+    /// (`dynamics.film_dynamics = "quasi-static"`) instead of the relaxing film.
+    tdc_quasi_static_dte: Indicators,
     cluster: Option<Cluster>,
     sweep: Vec<Row>,
     check: Option<CheckSummary>,
@@ -237,6 +240,14 @@ pub fn run(a: Args) -> Result<()> {
         });
         records.push(SimRecord::read(&file, "")?);
     }
+    // the paper's lower TDC vibration against the film model: TDC with the quasi-static damper
+    let tdc_quasi_static_dte = {
+        let mut c = cfg.clone();
+        c.simulation.model = ContactModel::Tdc;
+        c.crack.severity = worst;
+        c.dynamics.film_dynamics = tribogear::config::FilmDynamics::QuasiStatic;
+        Summary::of(&simulate(&c, Some(&map), |_, _| {})?).dte
+    };
     let labels: Vec<String> = runs.iter().map(|r| r.model.to_uppercase()).collect();
     for sig in ["dte", "z_p", "x_p"] {
         fig(
@@ -388,6 +399,7 @@ pub fn run(a: Args) -> Result<()> {
         stiffness_healthy_mean_n_per_m: healthy.mean,
         stiffness_cracked_min_n_per_m: cracked.min,
         runs,
+        tdc_quasi_static_dte,
         cluster: clus,
         sweep: rows,
         check: check_summary,
@@ -556,6 +568,17 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
         um(t.dte_rms),
         yes(t.z_p_rms < t.dte_rms)
     );
+    let q = &s.tdc_quasi_static_dte;
+    let _ = writeln!(
+        o,
+        "| TDC with the quasi-static squeeze damper instead of the relaxing film, {:.0} % crack: below DDC | TDC < DDC | DTE p2p {:.2} vs {:.2} um, RMS {:.3} vs {:.3} um | {} |",
+        worst * 100.0,
+        um(q.peak_to_peak),
+        um(ddc.dte.peak_to_peak),
+        um(q.rms),
+        um(ddc.dte.rms),
+        yes(q.peak_to_peak < ddc.dte.peak_to_peak && q.rms < ddc.dte.rms)
+    );
     let _ = writeln!(
         o,
         "| Traditional model (static-load contact stiffness), {:.0} % crack | not given | DTE p2p {:.2} um | - |",
@@ -617,6 +640,20 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
          - The TDC model here uses the EHL maps at the dynamic tooth force; the check-mode \
          section above quantifies how far that surrogate is from solving the transient EHL \
          problem in every step."
+    );
+    let _ = writeln!(
+        o,
+        "- The film's damping decides how lubrication changes the vibration. The transient EHL \
+         film (eq. 14 with its squeeze term, as the check mode solves it) damps far less above \
+         ~1 kHz than its quasi-static squeeze damping says (at s = 14.9 mm and 9 kN: loss angle \
+         1.9 deg against 6.3 deg at 3.4 kHz); the default surrogate reproduces that with a \
+         relaxing film element per pair. The quasi-static damper (the table's row) damps more: TDC \
+         DTE RMS {:.3} um with it against {:.3} um with the relaxing film (DDC {:.3} um). The \
+         paper's lower TDC amplitudes are consistent with a film damping nearer the \
+         quasi-static one, or with more structural damping than assumed here.",
+        um(q.rms),
+        um(tdc.dte.rms),
+        um(ddc.dte.rms)
     );
     o
 }
