@@ -142,8 +142,9 @@ pub struct ContactMap {
 /// 1 (absent): up to the dry compliance by finite differences and the film-constant Eyring
 /// viscosity. 2: dry contact on its own self-similar grid with the exact compliance; exact
 /// Ree-Eyring generalized Reynolds flow and shear stress. 3: the film's dynamic compliance
-/// (`dynamic_compliance`) is tabulated.
-pub const EHL_SOLVER_REVISION: i64 = 3;
+/// (`dynamic_compliance`) is tabulated. 4: blocked band solves and the transient inexact-Newton
+/// forcing term (results move within the solver tolerance; the paper case's DTE RMS by 1e-4).
+pub const EHL_SOLVER_REVISION: i64 = 4;
 
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
 /// (gear, material, lubricant, EHL settings, map axes, the crack's shape, the torque that
