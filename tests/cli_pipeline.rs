@@ -2,7 +2,9 @@
 //! verify report, simulate writes its outputs and JSON, and the models are ordered as in the
 //! paper (TDC's film lowers the DTE against DDC).
 
+mod common;
 use assert_cmd::Command;
+use common::{run, TINY};
 use std::path::Path;
 use tribogear::maps::store::ContactMap;
 
@@ -11,40 +13,24 @@ fn tribogear() -> Command {
 }
 
 fn ok_json(args: &[&str]) -> serde_json::Value {
-    let out = tribogear().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    serde_json::from_slice(&run(args)).unwrap()
 }
-
-const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
 
 #[test]
 fn interrupted_build_resumes_and_equals_a_single_build() {
     let dir = tempfile::tempdir().unwrap();
     let a = dir.path().join("a.h5");
     let ckpt = dir.path().join("a.h5.ckpt");
-    let out = tribogear()
-        .args([
-            "maps",
-            "build",
-            "--config",
-            TINY,
-            "--stop-after",
-            "12",
-            "--out",
-        ])
-        .arg(&a)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run(&[
+        "maps",
+        "build",
+        "--config",
+        TINY,
+        "--stop-after",
+        "12",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
     assert!(
         ckpt.exists() && !a.exists(),
         "stopped build keeps only the checkpoint"

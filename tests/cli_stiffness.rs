@@ -1,7 +1,9 @@
 //! The real binary: `tribogear stiffness` on the built-in defaults, CSV and JSON outputs,
 //! and a clear error for a broken config.
 
+mod common;
 use assert_cmd::Command;
+use common::run;
 
 fn tribogear() -> Command {
     Command::cargo_bin("tribogear").unwrap()
@@ -11,17 +13,8 @@ fn tribogear() -> Command {
 fn stiffness_json_and_csv_on_defaults() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("k.csv");
-    let out = tribogear()
-        .args(["stiffness", "--json", "--out"])
-        .arg(&csv)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = run(&["stiffness", "--json", "--out", csv.to_str().unwrap()]);
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     let eps = v["contact_ratio"].as_f64().unwrap();
     assert!((eps - 1.7789).abs() < 1e-4);
     assert_eq!(v["crack"].as_f64().unwrap(), 0.7);
@@ -48,12 +41,8 @@ fn stiffness_json_and_csv_on_defaults() {
 
 #[test]
 fn crack_zero_equals_healthy_summary() {
-    let out = tribogear()
-        .args(["stiffness", "--json", "--crack", "0"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = run(&["stiffness", "--json", "--crack", "0"]);
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     // every mesh cycle of a healthy pair is the same (up to the rounding of the sampled angles)
     for stat in ["min", "max", "mean"] {
         let (c, h) = (

@@ -32,18 +32,8 @@ fn adopted_state_continues_the_film_on_a_wider_grid() {
     let (s0, _) = a
         .solve_transient(&c, &lub, &steady_a.transient_state(), 1e-6)
         .unwrap();
-    assert!(
-        (s1.h0_m - s0.h0_m).abs() < 1e-4 * s0.h_c_m,
-        "{} {}",
-        s1.h0_m,
-        s0.h0_m
-    );
-    assert!(
-        (s1.h_c_m - s0.h_c_m).abs() < 1e-4 * s0.h_c_m,
-        "{} {}",
-        s1.h_c_m,
-        s0.h_c_m
-    );
+    near(s1.h0_m, s0.h0_m, 1e-4 * s0.h_c_m, "same grid: h0");
+    near(s1.h_c_m, s0.h_c_m, 1e-4 * s0.h_c_m, "same grid: h_c");
     // wider grid (coarser spacing, so its steady film differs by the discretisation): a short
     // step continues the old film (the history is the same film), and many transit times
     // later the film has settled to the new grid's steady solution
@@ -63,19 +53,27 @@ fn adopted_state_continues_the_film_on_a_wider_grid() {
         let (sol, next) = b.solve_transient(&c, &lub, &st, 2e-5).unwrap();
         (st, last) = (next, sol);
     }
-    assert!(
-        (last.h_c_m - steady_b.h_c_m).abs() < 5e-3 * steady_b.h_c_m,
-        "settled: h_c {} vs steady {}",
+    near(
         last.h_c_m,
-        steady_b.h_c_m
+        steady_b.h_c_m,
+        5e-3 * steady_b.h_c_m,
+        "settled: h_c",
     );
-    assert!(
-        (last.h0_m - steady_b.h0_m).abs() < 5e-3 * steady_b.h_c_m,
-        "settled: h0 {} vs steady {}",
+    near(
         last.h0_m,
-        steady_b.h0_m
+        steady_b.h0_m,
+        5e-3 * steady_b.h_c_m,
+        "settled: h0",
     );
     // and the state carries the new grid (a mismatched state is refused, not misread)
     let err = a.solve_transient(&c, &lub, &moved, 1e-6).unwrap_err();
     assert!(err.to_string().contains("nodes"), "{err}");
+}
+
+/// |value - reference| < tol (m), naming the quantity and both values otherwise.
+fn near(value: f64, reference: f64, tol: f64, what: &str) {
+    assert!(
+        (value - reference).abs() < tol,
+        "{what}: {value} vs {reference} (tolerance {tol})"
+    );
 }

@@ -2,7 +2,8 @@
 //! a simulate output): a synthetic one through the library and the CLI, and a real
 //! `tribogear check` output on the tiny configuration.
 
-use assert_cmd::Command;
+mod common;
+use common::{run, TINY};
 use tribogear::io::h5::H5Writer;
 use tribogear::plot::{self, figures, SimRecord};
 
@@ -51,20 +52,15 @@ fn overlay_of_a_check_file_library_and_cli() {
 
     // the CLI on the same file, a per-slot signal with gaps (NaN in the empty slot)
     let stem = dir.path().join("ov_cli");
-    let o = Command::cargo_bin("tribogear")
-        .unwrap()
-        .args([
-            "plot",
-            "overlay",
-            file.to_str().unwrap(),
-            "--signal",
-            "tooth_force",
-            "--out",
-            stem.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    run(&[
+        "plot",
+        "overlay",
+        file.to_str().unwrap(),
+        "--signal",
+        "tooth_force",
+        "--out",
+        stem.to_str().unwrap(),
+    ]);
     let png = std::fs::read(stem.with_extension("png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
@@ -73,21 +69,8 @@ fn overlay_of_a_check_file_library_and_cli() {
 
 #[test]
 fn overlay_of_a_real_check_run() {
-    const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/tiny.toml");
     let dir = tempfile::tempdir().unwrap();
     let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
-    let run = |args: &[&str]| {
-        let o = Command::cargo_bin("tribogear")
-            .unwrap()
-            .args(args)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-    };
     run(&["maps", "build", "--config", TINY, "--out", &p("m.h5")]);
     run(&[
         "check",
