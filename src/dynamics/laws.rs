@@ -190,8 +190,6 @@ pub struct MapLaw {
     /// so tabulating them at the nodes costs no accuracy that matters and saves the per-step
     /// map lookups; both stay finite (zero) where a node has no arm.
     arms: Vec<[f64; 2]>,
-    /// ln of the load nodes (uniform for the geometric load axis), for `arms`.
-    ln_loads: Vec<f64>,
     /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
     /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
     inverse: InverseLaws,
@@ -381,7 +379,6 @@ impl MapLaw {
                 inverse.push(&delta, &force, &k_e);
             }
         }
-        let ln_loads = (0..nl).map(|j| lookup.node(0, j, H0).0.ln()).collect();
         Self {
             f_max: lookup.load_range_n().1,
             clamps: lookup.clamps(),
@@ -390,7 +387,6 @@ impl MapLaw {
             coulomb_mu,
             film: SurrogateFilm::QuasiStatic,
             arms: Vec::new(),
-            ln_loads,
             inverse,
             h_c_max,
             last: std::cell::Cell::new((f64::NAN, f64::NAN, 0.0)),
@@ -474,19 +470,8 @@ impl PairLaw for MapLaw {
             return Ok(FilmArm::NONE);
         }
         let (k, w) = self.lookup.position_cell(s_m);
-        let u = &self.ln_loads;
-        let nl = u.len();
-        let last = nl - 2;
-        // load cell of ln F, clamped to the axis (a first guess from the uniform spacing)
-        let x = force_n.max(f64::MIN_POSITIVE).ln().clamp(u[0], u[nl - 1]);
-        let mut j = (((x - u[0]) / (u[nl - 1] - u[0]) * (nl - 1) as f64) as usize).min(last);
-        while j > 0 && u[j] > x {
-            j -= 1;
-        }
-        while j < last && u[j + 1] <= x {
-            j += 1;
-        }
-        let t = (x - u[j]) / (u[j + 1] - u[j]);
+        let (j, t) = self.lookup.load_fraction(force_n);
+        let nl = self.lookup.load_nodes();
         let l = (cracked as usize * self.h_c_max.len() + k) * nl + j;
         let a = &self.arms;
         let mix = |i: usize| {

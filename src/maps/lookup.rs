@@ -412,6 +412,16 @@ impl MapLookup {
         (k, w)
     }
 
+    /// Load cell j of `force_n` (clamped to the load axis) and the fraction t in [0, 1] of
+    /// u = ln F across it: for tables kept on the map's load nodes (linear in ln F).
+    #[inline(always)]
+    pub fn load_fraction(&self, force_n: f64) -> (usize, f64) {
+        let (fmin, fmax) = self.range;
+        let u = force_n.clamp(fmin, fmax).ln();
+        let j = self.load_cell(u);
+        (j, ((u - self.u[j]) * self.inv_h[j]).clamp(0.0, 1.0))
+    }
+
     /// Load cell j of u = ln F, the same as `cell(&self.u, u)`: a first guess from the
     /// (geometric) load axis, corrected by walking to the cell that holds u.
     #[inline(always)]
