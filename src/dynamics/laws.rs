@@ -340,11 +340,6 @@ impl MapLaw {
         self
     }
 
-    /// The law's film dynamics.
-    pub fn film(&self) -> SurrogateFilm {
-        self.film
-    }
-
     /// Law over `lookup` with the structural `table`.
     pub fn new(
         lookup: crate::maps::MapLookup,
