@@ -27,7 +27,9 @@
 //! *exact* linearisation by left-preconditioned GMRES whose matrix-vector products use DC-FFT
 //! (O(N log N)); the preconditioner is a banded LU (partial pivoting) with the two dense rows
 //! (load balance eq. 16, elastic slope) added by a rank-2 Woodbury correction, refactored only
-//! when the active set changes. Cavitation (Reynolds condition) is a primal-dual active set
+//! when the active set changes (in transient steps the Reynolds rows of up to 8 nodes whose
+//! active status changed are further Woodbury corrections, and the factorisation is renewed
+//! when GMRES slows down). Cavitation (Reynolds condition) is a primal-dual active set
 //! downstream of the pressure peak; since its front moves about one cell per Newton step, a
 //! cold solve uses nested iteration (the same problem on N/2, N/4, ... >= 96 nodes first, each
 //! interpolated as the initial guess of the next), starting from the Hertz pressure and the

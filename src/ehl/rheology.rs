@@ -53,8 +53,25 @@ fn saturate(t: f64) -> (f64, f64) {
     }
 }
 
+/// `(sinh t, cosh t)` where the closed forms of `A(t)`, [`b_fn`] need them (|t| >= 0.1;
+/// unused below).
+fn sinh_cosh(t: f64) -> (f64, f64) {
+    if t.abs() < 0.1 {
+        (f64::NAN, f64::NAN)
+    } else {
+        (t.sinh(), t.cosh())
+    }
+}
+
 /// `(A(t), A'(t))`, `A(t) = 3 (t cosh t - sinh t)/t^3` (series below |t| = 0.1).
+#[cfg(test)]
 fn a_fn(t: f64) -> (f64, f64) {
+    a_fn_sc(t, sinh_cosh(t))
+}
+
+/// `(A(t), A'(t))`, `A(t) = 3 (t cosh t - sinh t)/t^3` (series below |t| = 0.1), with
+/// `(sinh t, cosh t)` from [`sinh_cosh`].
+fn a_fn_sc(t: f64, (sh, ch): (f64, f64)) -> (f64, f64) {
     let t2 = t * t;
     if t.abs() < 0.1 {
         (
@@ -62,7 +79,6 @@ fn a_fn(t: f64) -> (f64, f64) {
             t * (1.0 / 5.0 + t2 * (1.0 / 70.0 + t2 * (1.0 / 2520.0 + t2 / 166320.0))),
         )
     } else {
-        let (sh, ch) = (t.sinh(), t.cosh());
         let a = 3.0 * (t * ch - sh) / (t2 * t);
         (a, 3.0 * sh / t2 - 3.0 * a / t)
     }
@@ -70,6 +86,11 @@ fn a_fn(t: f64) -> (f64, f64) {
 
 /// `(B(t), B'(t))`, `B(t) = t/sinh t` (series below |t| = 0.1).
 fn b_fn(t: f64) -> (f64, f64) {
+    b_fn_sc(t, sinh_cosh(t))
+}
+
+/// [`b_fn`] with `(sinh t, cosh t)` from [`sinh_cosh`].
+fn b_fn_sc(t: f64, (sh, ch): (f64, f64)) -> (f64, f64) {
     let t2 = t * t;
     if t.abs() < 0.1 {
         (
@@ -79,7 +100,6 @@ fn b_fn(t: f64) -> (f64, f64) {
             t * (-1.0 / 3.0 + t2 * (7.0 / 90.0 + t2 * (-31.0 / 2520.0 + t2 * 127.0 / 75600.0))),
         )
     } else {
-        let (sh, ch) = (t.sinh(), t.cosh());
         (t / sh, (sh - t * ch) / (sh * sh))
     }
 }
@@ -88,8 +108,10 @@ fn b_fn(t: f64) -> (f64, f64) {
 /// `(Phi, dPhi/dS, dPhi/dt)` (see the module documentation).
 pub fn eyring_flow_factor(s: f64, t: f64) -> (f64, f64, f64) {
     let (tc, dtc) = saturate(t);
-    let (a, da) = a_fn(tc);
-    let (b, db) = b_fn(tc);
+    // sinh and cosh once for both factors
+    let sc = sinh_cosh(tc);
+    let (a, da) = a_fn_sc(tc, sc);
+    let (b, db) = b_fn_sc(tc, sc);
     let sb = s * b;
     let r = (1.0 + sb * sb).sqrt();
     let phi = a * r;

@@ -26,34 +26,47 @@ use std::f64::consts::PI;
 const H_FLOOR: f64 = 1e-9;
 /// Relative (preconditioned) tolerance of the inner GMRES solves of Newton steps.
 const LIN_TOL: f64 = 1e-4;
-/// Transient steps: inner tolerance `min(TRANSIENT_LIN_TOL, TRANSIENT_FORCING * eps_p)` with
-/// `eps_p` the last relative pressure update (a forcing term proportional to the Newton
-/// step, which keeps the local convergence superlinear; steady solves use `1e-2 eps_p`,
-/// at most `LIN_TOL`). Why looser: the warm-started step's Newton iteration is limited by
-/// the pressure spike (contraction ~0.2-0.8 per step even with exact linear solves), so
-/// solving each linearisation to 1e-7 bought nothing. The error this leaves in the final
-/// iterate is the relative linear residual times the last update, below
+/// Transient steps: inner tolerance
+/// `min(TRANSIENT_LIN_TOL, max(TRANSIENT_FORCING eps_p, TRANSIENT_TARGET_FORCING tol_p/eps_p))`
+/// with `eps_p` the last relative pressure update: a forcing term proportional to the Newton
+/// step while the update is large (keeps the local convergence superlinear; steady solves
+/// use `1e-2 eps_p`, at most `LIN_TOL`), loosened near convergence, where the step only has
+/// to be accurate relative to the eq. 19 tolerance (an update of `eps_p` solved to relative
+/// `eta` leaves an error `eta eps_p`, and `eta >= 0.03 tol_p/eps_p` is what that needs;
+/// the former `0.3 eps_p` solved the last, ~1e-5 steps to 1e-5..1e-6 for nothing). Why
+/// looser than steady: the warm-started step's Newton iteration is limited by the pressure
+/// spike and the cavitation front (contraction ~0.2-0.8 per step even with exact linear
+/// solves), so solving each linearisation to 1e-7 bought nothing. The error this leaves in
+/// the final iterate is the relative linear residual times the last update, below
 /// `TRANSIENT_LIN_TOL * tol_p` = 1e-8 relative: far inside eq. 19's 1e-5.
+/// (The loose tolerance relies on the exact-active-set preconditioner of [`LowRank`]: with
+/// a preconditioner lagging the active set, its residual does not measure the error.)
 /// Measured at the pitch point (dt = 1e-5 s, N = 1024), Newton / GMRES iterations over 30
-/// steps of a sinusoidal load history (0.7 rad per step): 1 % amplitude 115 / 1161 with
-/// the former `1e-2 eps_p` (at most 1e-4), 108 / 878 with this; 5 % amplitude 137 / 1445 ->
-/// 130 / 1055. (The count of a single step is chaotic in round-off: the bench step takes
-/// 5 / 50 or 6 / 50 with either setting.)
+/// steps of a sinusoidal load history (0.7 rad per step), 1 % amplitude: 115 / 1161 with the
+/// former `1e-2 eps_p` (at most 1e-4), 101 / 770 with `0.3 eps_p` and the lagged
+/// preconditioner, 108 / 830 with this and the low-rank updates (in 70 % of the time);
+/// 5 % amplitude 274 / 2090 -> 243 / 2081. The bench step: 5 / 36 -> 5 / 27. (The count of a
+/// single step is chaotic in round-off.)
 const TRANSIENT_FORCING: f64 = 0.3;
+const TRANSIENT_TARGET_FORCING: f64 = 0.03;
 const TRANSIENT_LIN_TOL: f64 = 1e-3;
 /// A transient step regrids when (current Hertz b)/(state's grid b) leaves this range.
 const REGRID_LO: f64 = 0.6;
 const REGRID_HI: f64 = 1.3;
-/// In transient steps the banded preconditioner is kept while the active set differs from the
-/// one it was built for in at most this many nodes (the mismatch is a low-rank perturbation that GMRES absorbs
-/// in about one extra iteration per node; the cavitation front moves 1-2 nodes per Newton step,
-/// which used to force a refactorisation at every step) ...
-const PREC_MAX_CHANGED: usize = 6;
-/// ... unless the iteration is close to convergence (last pressure change below this): there
-/// an exact-active-set preconditioner avoids a 1-node active-set cycle at the 1e-5 level ...
-const PREC_EXACT_BELOW: f64 = 1e-3;
-/// ... and the last linear solve needed at most this many GMRES iterations.
-const PREC_SLOW_GMRES: usize = 25;
+/// In transient steps the banded factorisation is kept while the active set differs from the
+/// one it was built for in at most this many nodes: the Reynolds rows of those nodes are
+/// corrected by a low-rank (Woodbury) update ([`LowRank`]), one extra band solve per newly
+/// changed node instead of a refactorisation (the cavitation front moves 1-2 nodes per Newton
+/// step) ...
+const WB_MAX: usize = 8;
+/// ... and while the last linear solve needed at most this many GMRES iterations (the other
+/// rows keep the Jacobian values of the factorisation; a factorisation costs about five
+/// GMRES iterations). Over the histories of [`TRANSIENT_FORCING`] 13 did better than 10,
+/// 16 or 25 (which let GMRES grow to 30-40 % more iterations).
+const PREC_SLOW_GMRES: usize = 13;
+/// The same for steady solves and transient retries (which refactor on every active-set
+/// change anyway).
+const PREC_SLOW_GMRES_STRICT: usize = 25;
 /// Nested iteration stops halving the grid below this many nodes.
 const COARSEST: usize = 96;
 
@@ -384,9 +397,10 @@ pub struct EhlWorkspace {
     jp: Vec<[f64; 4]>,
     jh: Vec<[f64; 4]>,
     band: BandLu,
-    z1: Vec<f64>,
-    z2: Vec<f64>,
-    cinv: [f64; 4],
+    /// Reynolds rows the band matrix was built with (for the low-rank active-set updates).
+    prec_jp: Vec<[f64; 4]>,
+    prec_jh: Vec<[f64; 4]>,
+    lr: LowRank,
     rhs: Vec<f64>,
     sol: Vec<f64>,
     pub(crate) tp: Vec<f64>,
@@ -456,9 +470,9 @@ impl EhlWorkspace {
             jp: vec![[0.0; 4]; n],
             jh: vec![[0.0; 4]; n],
             band: BandLu::new(2 * n, kl, ku),
-            z1: vec![0.0; 2 * n],
-            z2: vec![0.0; 2 * n],
-            cinv: [0.0; 4],
+            prec_jp: vec![[0.0; 4]; n],
+            prec_jh: vec![[0.0; 4]; n],
+            lr: LowRank::new(n),
             rhs: vec![0.0; 2 * n],
             sol: vec![0.0; 2 * n],
             tp: vec![0.0; n],
@@ -1037,22 +1051,50 @@ impl EhlWorkspace {
             }
         }
         self.band.factor().map_err(|_| ())?;
-        self.z1.fill(0.0);
-        self.z1[1] = 1.0;
-        self.band.solve(&mut self.z1);
-        self.z2.fill(0.0);
-        self.z2[2 * n - 1] = 1.0;
-        self.band.solve(&mut self.z2);
-        let c11 = 1.0 + v1_dot(self.dx, &self.z1);
-        let c12 = v1_dot(self.dx, &self.z2);
-        let c21 = v2_dot(&self.v2p, &self.z1);
-        let c22 = 1.0 + v2_dot(&self.v2p, &self.z2);
-        let det = c11 * c22 - c12 * c21;
-        if !det.is_finite() || det == 0.0 {
-            return Err(());
+        self.prec_jp.copy_from_slice(&self.jp);
+        self.prec_jh.copy_from_slice(&self.jh);
+        self.lr.reset(&self.band, &self.v2p, self.dx)
+    }
+
+    /// Low-rank correction of the factorised preconditioner for the nodes whose active status
+    /// differs from the factorisation's (their rows become the current identity or Reynolds
+    /// row). Err if more than [`WB_MAX`] nodes changed or the capacitance matrix is singular.
+    fn update_precond(&mut self) -> Result<(), ()> {
+        let n = self.n;
+        let mut nodes = [0usize; WB_MAX];
+        let mut k = 0;
+        for i in 1..n - 1 {
+            if self.active[i] != self.prec_active[i] {
+                if k == WB_MAX {
+                    return Err(());
+                }
+                nodes[k] = i;
+                k += 1;
+            }
         }
-        self.cinv = [c22 / det, -c12 / det, -c21 / det, c11 / det];
-        Ok(())
+        let row = |active: bool, jp: &[f64; 4], jh: &[f64; 4]| {
+            let mut r = [0.0; 8];
+            if active {
+                r[4] = 1.0;
+            } else {
+                for m in 0..4 {
+                    r[2 * m] = jp[m];
+                    r[2 * m + 1] = jh[m];
+                }
+            }
+            r
+        };
+        let mut u = [[0.0; 8]; WB_MAX];
+        for (uj, &i) in u.iter_mut().zip(&nodes[..k]) {
+            let new = row(self.active[i], &self.jp[i], &self.jh[i]);
+            let old = row(self.prec_active[i], &self.prec_jp[i], &self.prec_jh[i]);
+            for m in 0..8 {
+                // columns 2(i-2) + m (node 1 has no columns -2, -1)
+                uj[m] = new[m] - old[m];
+            }
+        }
+        self.lr
+            .update(&self.band, &self.v2p, self.dx, &nodes[..k], &u[..k])
     }
 
     /// Solve J sol = rhs by preconditioned GMRES.
@@ -1065,9 +1107,7 @@ impl EhlWorkspace {
             jh,
             active,
             band,
-            z1,
-            z2,
-            cinv,
+            lr,
             v2p,
             rhs,
             sol,
@@ -1077,7 +1117,7 @@ impl EhlWorkspace {
             ..
         } = self;
         let act: &[bool] = active;
-        let (jp, jh, band, z1, z2, cinv, v2p) = (&*jp, &*jh, &*band, &*z1, &*z2, *cinv, &*v2p);
+        let (jp, jh, band, lr, v2p) = (&*jp, &*jh, &*band, &*lr, &*v2p);
         let matvec = |v: &[f64], out: &mut [f64]| {
             for j in 0..n {
                 tp[j] = v[2 * j];
@@ -1113,7 +1153,7 @@ impl EhlWorkspace {
             out[1] = dx * tp.iter().sum::<f64>();
             out[2 * n - 1] = v[2 * n - 1] - v[1] + (ty[n - 1] - ty[0]) / PI;
         };
-        let prec = |r: &[f64], out: &mut [f64]| apply_prec(band, z1, z2, cinv, v2p, dx, r, out);
+        let prec = |r: &[f64], out: &mut [f64]| lr.apply(band, v2p, dx, r, out);
         gm.solve(rhs, sol, rtol, max_it, matvec, prec)
     }
 
@@ -1132,9 +1172,15 @@ impl EhlWorkspace {
         let mut last = (f64::NAN, f64::NAN);
         let mut p_old = vec![0.0; n];
         let mut last_lin = 0usize;
-        // transient steps (first attempt) tolerate a lagged active set in the preconditioner;
-        // steady solves and retries refactor on every active-set change (robust at light load)
+        // transient steps (first attempt) keep the factorisation across active-set changes
+        // (low-rank updates); steady solves and retries refactor on every active-set change
+        // (robust at light load)
         let lag_ok = pr.q_old.is_some() && !self.strict_prec;
+        let slow = if lag_ok {
+            PREC_SLOW_GMRES
+        } else {
+            PREC_SLOW_GMRES_STRICT
+        };
         if pr.q_old.is_none() {
             // steady problems never reuse a preconditioner: results independent of history
             self.prec_valid = false;
@@ -1151,21 +1197,19 @@ impl EhlWorkspace {
             if !self.rhs.iter().all(|v| v.is_finite()) {
                 return Err(last);
             }
-            // The banded preconditioner is refactored only when needed (first iteration, changed
-            // active set, or slow GMRES): GMRES always applies the exact Jacobian, so a lagged
-            // preconditioner only costs a few extra Krylov iterations.
+            // The banded preconditioner is refactored only when needed (first iteration, slow
+            // GMRES, or, without the lag, a changed active set): GMRES always applies the exact
+            // Jacobian, so lagged Jacobian values only cost a few extra Krylov iterations. In
+            // transient steps a changed active set is a low-rank update of the factorisation.
             let changed = self
                 .active
                 .iter()
                 .zip(&self.prec_active)
-                .filter(|(a, b)| a != b)
-                .count();
-            let tolerated = if lag_ok && last.0 >= PREC_EXACT_BELOW {
-                PREC_MAX_CHANGED
-            } else {
-                0
-            };
-            let refactor = !self.prec_valid || changed > tolerated || last_lin > PREC_SLOW_GMRES;
+                .any(|(a, b)| a != b);
+            let mut refactor = !self.prec_valid || last_lin > slow || (changed && !lag_ok);
+            if !refactor && lag_ok && self.update_precond().is_err() {
+                refactor = true;
+            }
             if refactor {
                 if self.build_precond().is_err() {
                     return Err(last);
@@ -1180,7 +1224,12 @@ impl EhlWorkspace {
             } else {
                 (1e-2, LIN_TOL)
             };
-            let lin_tol = (fc * last.0).clamp(1e-8, cap);
+            let lin_tol = if pr.q_old.is_some() {
+                (fc * last.0).max(TRANSIENT_TARGET_FORCING * self.s.tol_p / last.0)
+            } else {
+                fc * last.0
+            };
+            let lin_tol = lin_tol.clamp(1e-8, cap);
             let lin_tol = if lin_tol.is_finite() { lin_tol } else { cap };
             let (mut li, mut rel) = self.linear_solve(lin_tol, 200);
             if rel > lin_tol && !refactor {
@@ -1490,25 +1539,231 @@ impl EhlWorkspace {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn apply_prec(
-    band: &BandLu,
-    z1: &[f64],
-    z2: &[f64],
-    cinv: [f64; 4],
-    v2p: &[f64],
-    dx: f64,
-    r: &[f64],
-    out: &mut [f64],
-) {
-    out.copy_from_slice(r);
-    band.solve(out);
-    let a1 = v1_dot(dx, out);
-    let a2 = v2_dot(v2p, out);
-    let t1 = cinv[0] * a1 + cinv[1] * a2;
-    let t2 = cinv[2] * a1 + cinv[3] * a2;
-    for k in 0..out.len() {
-        out[k] -= z1[k] * t1 + z2[k] * t2;
+/// Low-rank (Woodbury) corrections of the factorised band matrix `B`: the two dense rows (load
+/// balance eq. 16 and the elastic slope row, as `e_1 v1^T` and `e_{2n-1} v2^T` on identity rows
+/// of `B`) and up to [`WB_MAX`] Reynolds rows `e_{2i} u_i^T` of nodes whose active status
+/// changed since the factorisation: `M = B + E U^T`,
+/// `M^-1 = B^-1 - Z C^-1 U^T B^-1` with `Z = B^-1 E` and the capacitance `C = I + U^T Z`.
+#[derive(Debug)]
+struct LowRank {
+    /// `B^-1 e_1`, `B^-1 e_{2n-1}`.
+    z1: Vec<f64>,
+    z2: Vec<f64>,
+    /// Inverse capacitance of the two dense rows alone.
+    cinv2: [f64; 4],
+    /// `B^-1 e_{2 node}` per slot (`WB_MAX` slots of length 2n) and the slot's node
+    /// (`usize::MAX`: empty); kept while `B` is.
+    zs: Vec<f64>,
+    zs_node: [usize; WB_MAX],
+    /// Changed rows in use: slot, first column `2(i-2)` and the row change over 8 columns.
+    k: usize,
+    slot: [usize; WB_MAX],
+    col0: [usize; WB_MAX],
+    u: [[f64; 8]; WB_MAX],
+    /// Inverse capacitance `(2 + k)^2` (row-major) when `k > 0`.
+    cinv: Vec<f64>,
+}
+
+impl LowRank {
+    fn new(n: usize) -> Self {
+        Self {
+            z1: vec![0.0; 2 * n],
+            z2: vec![0.0; 2 * n],
+            cinv2: [0.0; 4],
+            zs: vec![0.0; WB_MAX * 2 * n],
+            zs_node: [usize::MAX; WB_MAX],
+            k: 0,
+            slot: [0; WB_MAX],
+            col0: [0; WB_MAX],
+            u: [[0.0; 8]; WB_MAX],
+            cinv: vec![0.0; (WB_MAX + 2) * (WB_MAX + 2)],
+        }
+    }
+
+    /// After a new factorisation of `band`: the dense-row part only.
+    fn reset(&mut self, band: &BandLu, v2p: &[f64], dx: f64) -> Result<(), ()> {
+        let nn = self.z1.len();
+        self.k = 0;
+        self.zs_node = [usize::MAX; WB_MAX];
+        self.z1.fill(0.0);
+        self.z1[1] = 1.0;
+        band.solve(&mut self.z1);
+        self.z2.fill(0.0);
+        self.z2[nn - 1] = 1.0;
+        band.solve(&mut self.z2);
+        let c11 = 1.0 + v1_dot(dx, &self.z1);
+        let c12 = v1_dot(dx, &self.z2);
+        let c21 = v2_dot(v2p, &self.z1);
+        let c22 = 1.0 + v2_dot(v2p, &self.z2);
+        let det = c11 * c22 - c12 * c21;
+        if !det.is_finite() || det == 0.0 {
+            return Err(());
+        }
+        self.cinv2 = [c22 / det, -c12 / det, -c21 / det, c11 / det];
+        Ok(())
+    }
+
+    /// Use the row changes `u[j]` of `nodes[j]` (columns `2(nodes[j] - 2) ..`).
+    fn update(
+        &mut self,
+        band: &BandLu,
+        v2p: &[f64],
+        dx: f64,
+        nodes: &[usize],
+        u: &[[f64; 8]],
+    ) -> Result<(), ()> {
+        let nn = self.z1.len();
+        let k = nodes.len();
+        self.k = 0;
+        if k == 0 {
+            return Ok(());
+        }
+        // slots: keep the solves of nodes already present, fill the others
+        let mut taken = [false; WB_MAX];
+        let mut slot = [usize::MAX; WB_MAX];
+        for (j, &i) in nodes.iter().enumerate() {
+            if let Some(sl) = self.zs_node.iter().position(|&m| m == i) {
+                slot[j] = sl;
+                taken[sl] = true;
+            }
+        }
+        for (j, &i) in nodes.iter().enumerate() {
+            if slot[j] != usize::MAX {
+                continue;
+            }
+            let sl = (0..WB_MAX).find(|&m| !taken[m]).ok_or(())?;
+            taken[sl] = true;
+            slot[j] = sl;
+            let z = &mut self.zs[sl * nn..(sl + 1) * nn];
+            z.fill(0.0);
+            z[2 * i] = 1.0;
+            band.solve(z);
+            self.zs_node[sl] = i;
+        }
+        for j in 0..k {
+            self.slot[j] = slot[j];
+            if nodes[j] >= 2 {
+                self.col0[j] = 2 * nodes[j] - 4;
+                self.u[j] = u[j];
+            } else {
+                // node 1: no columns -2, -1 (zero); start at column 0
+                self.col0[j] = 0;
+                self.u[j] = [0.0; 8];
+                self.u[j][..6].copy_from_slice(&u[j][2..]);
+            }
+        }
+        // capacitance C = I + U^T Z over (dense rows, changed rows), inverted by Gauss-Jordan
+        let kk = k + 2;
+        let mut c = [[0.0f64; WB_MAX + 2]; WB_MAX + 2];
+        for b in 0..kk {
+            let zb: &[f64] = match b {
+                0 => &self.z1,
+                1 => &self.z2,
+                _ => &self.zs[self.slot[b - 2] * nn..(self.slot[b - 2] + 1) * nn],
+            };
+            c[0][b] = v1_dot(dx, zb);
+            c[1][b] = v2_dot(v2p, zb);
+            for j in 0..k {
+                c[j + 2][b] = self.row_dot(j, zb);
+            }
+            c[b][b] += 1.0;
+        }
+        let mut inv = [[0.0f64; WB_MAX + 2]; WB_MAX + 2];
+        for (a, r) in inv.iter_mut().enumerate().take(kk) {
+            r[a] = 1.0;
+        }
+        let scale = c
+            .iter()
+            .take(kk)
+            .flat_map(|r| r[..kk].iter())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        for col in 0..kk {
+            let piv = (col..kk)
+                .max_by(|&a, &b| c[a][col].abs().total_cmp(&c[b][col].abs()))
+                .unwrap_or(col);
+            // (also rejects NaN)
+            if c[piv][col].abs().partial_cmp(&(1e-12 * scale)) != Some(std::cmp::Ordering::Greater)
+            {
+                return Err(());
+            }
+            c.swap(col, piv);
+            inv.swap(col, piv);
+            let d = 1.0 / c[col][col];
+            for m in 0..kk {
+                c[col][m] *= d;
+                inv[col][m] *= d;
+            }
+            for r in 0..kk {
+                if r != col {
+                    let f = c[r][col];
+                    if f != 0.0 {
+                        for m in 0..kk {
+                            c[r][m] -= f * c[col][m];
+                            inv[r][m] -= f * inv[col][m];
+                        }
+                    }
+                }
+            }
+        }
+        for a in 0..kk {
+            for b in 0..kk {
+                let v = inv[a][b];
+                if !v.is_finite() {
+                    return Err(());
+                }
+                self.cinv[a * kk + b] = v;
+            }
+        }
+        self.k = k;
+        Ok(())
+    }
+
+    /// `u_j . x` of changed row `j`.
+    fn row_dot(&self, j: usize, x: &[f64]) -> f64 {
+        let c0 = self.col0[j];
+        let w = &x[c0..c0 + 8];
+        (0..8).map(|m| self.u[j][m] * w[m]).sum()
+    }
+
+    /// `out = M^-1 r`.
+    fn apply(&self, band: &BandLu, v2p: &[f64], dx: f64, r: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(r);
+        band.solve(out);
+        let a1 = v1_dot(dx, out);
+        let a2 = v2_dot(v2p, out);
+        let (z1, z2) = (&self.z1, &self.z2);
+        if self.k == 0 {
+            let cinv = self.cinv2;
+            let t1 = cinv[0] * a1 + cinv[1] * a2;
+            let t2 = cinv[2] * a1 + cinv[3] * a2;
+            for k in 0..out.len() {
+                out[k] -= z1[k] * t1 + z2[k] * t2;
+            }
+            return;
+        }
+        let nn = out.len();
+        let kk = self.k + 2;
+        let mut a = [0.0; WB_MAX + 2];
+        a[0] = a1;
+        a[1] = a2;
+        for j in 0..self.k {
+            a[j + 2] = self.row_dot(j, out);
+        }
+        let mut t = [0.0; WB_MAX + 2];
+        for (m, tm) in t.iter_mut().enumerate().take(kk) {
+            *tm = (0..kk).map(|b| self.cinv[m * kk + b] * a[b]).sum();
+        }
+        for k in 0..nn {
+            out[k] -= z1[k] * t[0] + z2[k] * t[1];
+        }
+        for j in 0..self.k {
+            let sl = self.slot[j];
+            let z = &self.zs[sl * nn..(sl + 1) * nn];
+            let tj = t[j + 2];
+            for (o, zv) in out.iter_mut().zip(z) {
+                *o -= zv * tj;
+            }
+        }
     }
 }
 
@@ -1652,6 +1907,69 @@ mod tests_dir {
         }
     }
 
+    /// The paper gear's pitch point at `rpm` with the gear speed scaled by `slide`.
+    fn contact(force: f64, rpm: f64, slide: f64) -> ContactInput {
+        let wp = 2.0 * PI * rpm / 60.0;
+        let rp = 17.956e-3;
+        let rg = 54.723e-3 - rp;
+        ContactInput {
+            force_n: force,
+            face_width_m: 0.03,
+            r_eq_m: rp * rg / (rp + rg),
+            e_reduced_pa: 210e9 / 0.91,
+            u_p_m_s: wp * rp,
+            u_g_m_s: wp * 42.0 / 86.0 * rg * slide,
+        }
+    }
+
+    /// The low-rank active-set update of the factorised preconditioner applies the same
+    /// operator as a fresh factorisation for the new active set (same Jacobian values).
+    #[test]
+    fn low_rank_update_matches_refactorisation() {
+        let lub = Lubricant::m1(5e6);
+        let s = SolverSettings {
+            nodes: 256,
+            ..Default::default()
+        };
+        let mut ws = EhlWorkspace::new(&s).unwrap();
+        let c = contact(10135.0, 2400.0, 1.0);
+        ws.solve_steady(&c, &lub).unwrap();
+        let pr = Problem::new(&c, &lub, Scales::of(&c));
+        ws.film(&pr);
+        ws.props(&pr);
+        ws.residual_jacobian(&pr);
+        let ipk = argmax(&ws.p);
+        ws.active_rule(ipk);
+        let first = (0..ws.n).find(|&i| ws.active[i]).unwrap();
+        let nn = 2 * ws.n;
+        let r: Vec<f64> = (0..nn).map(|i| (0.37 * i as f64).sin()).collect();
+        let mut fresh = vec![0.0; nn];
+        let mut updated = vec![0.0; nn];
+        // release the first two held nodes, hold three free ones upstream of the front
+        let flips = [first, first + 1, first - 3, first - 5, first - 6];
+        for k in 1..=flips.len() {
+            ws.active_rule(ipk);
+            ws.build_precond().unwrap();
+            ws.prec_active.copy_from_slice(&ws.active);
+            for &i in &flips[..k] {
+                ws.active[i] = !ws.active[i];
+            }
+            ws.update_precond().unwrap();
+            assert_eq!(ws.lr.k, k);
+            ws.lr.apply(&ws.band, &ws.v2p, ws.dx, &r, &mut updated);
+            ws.build_precond().unwrap();
+            ws.lr.apply(&ws.band, &ws.v2p, ws.dx, &r, &mut fresh);
+            let scale = fresh.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let err = fresh
+                .iter()
+                .zip(&updated)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                err <= 1e-9 * scale,
+                "{k} flips: error {err:e}, scale {scale:e}"
+            );
+        }
+    }
     fn directional_check(lub: &Lubricant, slide: f64) {
         let lub = *lub;
         let s = SolverSettings {
@@ -1659,17 +1977,7 @@ mod tests_dir {
             ..Default::default()
         };
         let mut ws = EhlWorkspace::new(&s).unwrap();
-        let wp = 2.0 * PI * 1000.0 / 60.0;
-        let rp = 17.956e-3;
-        let rg = 54.723e-3 - rp;
-        let c = ContactInput {
-            force_n: 4054.0,
-            face_width_m: 0.03,
-            r_eq_m: rp * rg / (rp + rg),
-            e_reduced_pa: 210e9 / 0.91,
-            u_p_m_s: wp * rp,
-            u_g_m_s: wp * 42.0 / 86.0 * rg * slide,
-        };
+        let c = contact(4054.0, 1000.0, slide);
         let pr = Problem::new(&c, &lub, Scales::of(&c));
         ws.init_hertz(&c, &pr, 1.0);
         ws.init_hc_moes(&c, &pr);

@@ -144,7 +144,10 @@ pub struct ContactMap {
 /// Ree-Eyring generalized Reynolds flow and shear stress. 3: the film's dynamic compliance
 /// (`dynamic_compliance`) is tabulated. 4: blocked band solves and the transient inexact-Newton
 /// forcing term (results move within the solver tolerance; the paper case's DTE RMS by 1e-4).
-pub const EHL_SOLVER_REVISION: i64 = 4;
+/// 5: transient steps keep the preconditioner's factorisation across active-set changes
+/// (low-rank updates) with a forcing term loosened near convergence (transient results move
+/// within the solver tolerance; steady solves bit-identical).
+pub const EHL_SOLVER_REVISION: i64 = 5;
 
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
 /// (gear, material, lubricant, EHL settings, map axes, the crack's shape, the torque that
