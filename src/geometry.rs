@@ -218,7 +218,14 @@ impl GearPair {
     pub fn pairs_in_contact(&self, theta_rad: f64) -> [Option<PairInContact>; 2] {
         let zp = self.pinion.teeth;
         let circumference = zp as f64 * self.base_pitch_m; // = 2 pi r_bp
-        let travel = (self.pinion.base_m * theta_rad).rem_euclid(circumference);
+                                                           // rem_euclid by floor (fmod is a software loop here); the guards keep it in range
+        let x = self.pinion.base_m * theta_rad;
+        let mut travel = x - circumference * (x / circumference).floor();
+        if travel >= circumference {
+            travel -= circumference;
+        } else if travel < 0.0 {
+            travel += circumference;
+        }
         // Tooth 0 is at s_A + travel; the tooth at the path start has travelled least.
         // Candidate j: the teeth whose s lies in [s_A, s_E].
         let mut out = [None, None];

@@ -28,7 +28,7 @@
 //! steady.
 
 use super::case::{map_law, CaseError, CaseSetup};
-use super::mesh::PairLaw;
+use super::mesh::{PairLaw, Surface};
 use super::model::MeshLaw;
 use super::newmark::{DynamicsError, Newmark, State};
 use super::run::{static_start, Record, RunSettings};
@@ -233,19 +233,16 @@ impl PairLaw for CoupledLaw {
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
         Ok(self.slot(s_m, cracked)?.force(delta_m))
     }
-    fn friction(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<f64, String> {
-        if self.lubricated {
-            Ok(self.slot(s_m, cracked)?.mu)
-        } else {
-            Ok(self.coulomb_mu)
-        }
-    }
-    fn film(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<(f64, f64), String> {
+    fn surface(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<Surface, String> {
         if self.lubricated {
             let l = self.slot(s_m, cracked)?;
-            Ok((l.h_c_m, l.h_up_m))
+            Ok(Surface {
+                mu: l.mu,
+                h_c_m: l.h_c_m,
+                h_c_max_m: l.h_up_m,
+            })
         } else {
-            Ok((0.0, 0.0))
+            Ok(Surface::dry(self.coulomb_mu))
         }
     }
     // the transient film carries its squeeze term itself; the quasi-steady diagnostic adds

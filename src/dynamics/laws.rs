@@ -5,7 +5,7 @@
 //! [`HertzLaw`] is the literature's traditional TVMS: k_li in series with the constant Hertz
 //! stiffness, constant Coulomb friction, no film.
 
-use super::mesh::{FilmArm, PairLaw};
+use super::mesh::{FilmArm, PairLaw, Surface};
 use super::model::{Plant, NDOF};
 use crate::config::Config;
 use crate::geometry::GearPair;
@@ -101,12 +101,13 @@ impl PairLaw for HertzLaw {
         Ok((k * delta_m, k))
     }
     #[inline]
-    fn friction(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<f64, String> {
-        Ok(self.mu)
+    fn force_curvature(&self, s_m: f64, cracked: bool, d: f64) -> Result<(f64, f64, f64), String> {
+        // linear in the deflection
+        self.force(s_m, cracked, d).map(|(f, k)| (f, k, 0.0))
     }
     #[inline]
-    fn film(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<(f64, f64), String> {
-        Ok((0.0, 0.0))
+    fn surface(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<Surface, String> {
+        Ok(Surface::dry(self.mu))
     }
 }
 
@@ -186,7 +187,7 @@ pub struct MapLaw {
     film: SurrogateFilm,
     /// Film arms at the map nodes for [`SurrogateFilm::Relaxation`]: per law (laid out as the
     /// inverse laws) and load node, (k_1 (N/m), eta = k_1 tau (N s/m)), interpolated
-    /// bilinearly in (ln F, s). They are evaluated once per step at the previous step's force,
+    /// bilinearly in (F, s). They are evaluated once per step at the previous step's force,
     /// so tabulating them at the nodes costs no accuracy that matters and saves the per-step
     /// map lookups; both stay finite (zero) where a node has no arm.
     arms: Vec<[f64; 2]>,
@@ -198,8 +199,6 @@ pub struct MapLaw {
     /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
     f_max: f64,
     clamps: bool,
-    /// (s, F, h_c) of the last friction evaluation, reused by `film` for the same pair.
-    last: std::cell::Cell<(f64, f64, f64)>,
 }
 
 /// F(delta) of every tooth pair law, one law per (tooth, position node), in flat arrays.
@@ -248,9 +247,9 @@ impl InverseLaws {
         self.hint.push(std::cell::Cell::new(0));
     }
 
-    /// F and dF/d delta of law `l` at `delta_m` >= 0.
+    /// F, dF/d delta and d2F/d delta2 of law `l` at `delta_m` >= 0.
     #[inline(always)]
-    fn eval(&self, l: usize, delta_m: f64) -> (f64, f64) {
+    fn eval(&self, l: usize, delta_m: f64) -> (f64, f64, f64) {
         let nc = self.stride - 1;
         let cells = &self.cells[l * nc..(l + 1) * nc];
         let hint = &self.hint[l];
@@ -271,6 +270,7 @@ impl InverseLaws {
         (
             c0 + x * (c1 + x * (c2 + x * c3)),
             c1 + x * (2.0 * c2 + x * (3.0 * c3)),
+            2.0 * c2 + x * (6.0 * c3),
         )
     }
 
@@ -384,24 +384,35 @@ impl MapLaw {
             arms: Vec::new(),
             inverse,
             h_c_max,
-            last: std::cell::Cell::new((f64::NAN, f64::NAN, 0.0)),
         }
     }
 }
 
 impl PairLaw for MapLaw {
-    /// F(delta) by linear blending in position of the two neighbouring nodes' inverse laws.
     #[inline]
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
+        self.force_curvature(s_m, cracked, delta_m)
+            .map(|(f, k, _)| (f, k))
+    }
+
+    /// F(delta) by linear blending in position of the two neighbouring nodes' inverse laws
+    /// (cubic Hermite in delta, so the curvature is that of the blended cubics).
+    #[inline]
+    fn force_curvature(
+        &self,
+        s_m: f64,
+        cracked: bool,
+        delta_m: f64,
+    ) -> Result<(f64, f64, f64), String> {
         let (k, w) = self.lookup.position_cell(s_m);
         let l = cracked as usize * self.h_c_max.len() + k;
         let inv = &self.inverse;
         if delta_m <= 0.0 {
             let (k0, k1) = (inv.ramp_slope(l), inv.ramp_slope(l + 1));
-            return Ok((0.0, k0 + w * (k1 - k0)));
+            return Ok((0.0, k0 + w * (k1 - k0), 0.0));
         }
-        let (f0, d0) = inv.eval(l, delta_m);
-        let (f1, d1) = inv.eval(l + 1, delta_m);
+        let (f0, d0, e0) = inv.eval(l, delta_m);
+        let (f1, d1, e1) = inv.eval(l + 1, delta_m);
         let f = f0 + w * (f1 - f0);
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
             return Err(format!(
@@ -409,40 +420,28 @@ impl PairLaw for MapLaw {
                 self.f_max
             ));
         }
-        Ok((f, d0 + w * (d1 - d0)))
+        Ok((f, d0 + w * (d1 - d0), e0 + w * (e1 - e0)))
     }
 
     #[inline]
-    fn friction(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<f64, String> {
+    fn surface(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<Surface, String> {
         use crate::maps::lookup::{H_C, MU};
-        match self.coulomb_mu {
-            Some(mu) => Ok(mu),
-            None => {
-                let [(mu, _), (h_c, _)] = self.lookup.some(force_n, s_m, [MU, H_C]);
-                self.last.set((s_m, force_n, h_c));
-                // the map holds the signed coefficient; friction magnitude |mu| (eq. 18)
-                Ok(mu.abs())
-            }
-        }
-    }
-
-    #[inline]
-    fn film(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<(f64, f64), String> {
         if !self.lookup.lubricated {
-            return Ok((0.0, 0.0));
+            return Ok(Surface::dry(self.coulomb_mu.unwrap_or(0.0)));
         }
         // eq. 2's h_c^max, "the upper limit of the central film generating contact force": the
         // central film at the lightest tabulated load, where the pair starts to carry load.
         // With the approach datum a(0) = 0 above, contact force begins at eps_d = b - h_c^max.
         let (k, w) = self.lookup.position_cell(s_m);
         let h_max = self.h_c_max[k] + w * (self.h_c_max[k + 1] - self.h_c_max[k]);
-        let (ls, lf, lh) = self.last.get();
-        let h_c = if ls == s_m && lf == force_n {
-            lh
-        } else {
-            self.lookup.some(force_n, s_m, [crate::maps::lookup::H_C])[0].0
-        };
-        Ok((h_c, h_max))
+        let [(mu, _), (h_c, _)] = self.lookup.some(force_n, s_m, [MU, H_C]);
+        Ok(Surface {
+            // the map holds the signed coefficient; friction magnitude |mu| (eq. 18), or
+            // the configured Coulomb one
+            mu: self.coulomb_mu.unwrap_or(mu.abs()),
+            h_c_m: h_c,
+            h_c_max_m: h_max,
+        })
     }
 
     #[inline]

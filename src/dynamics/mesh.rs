@@ -13,13 +13,24 @@ pub trait PairLaw {
     /// `s_m` carrying the mesh deflection `delta_m >= 0`; `cracked` selects the cracked tooth.
     /// The slope is the pair's equivalent stiffness k_e of eq. 10.
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String>;
-    /// Friction coefficient at `force_n`. The mesh evaluates it and the film once per time
-    /// step, at the tooth force of the step's first Newton iterate (the Newmark predictor,
-    /// an O(dt^2) estimate of the new force), so the remaining iterations need only
-    /// [`PairLaw::force`].
-    fn friction(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<f64, String>;
-    /// Central film thickness and the film's upper limit h_c^max of eq. 2 (m); zeros when dry.
-    fn film(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<(f64, f64), String>;
+    /// [`PairLaw::force`] with the curvature d2F/d delta2 (N/m^2) as a third value, for the
+    /// integrator's estimate of its linearisation error; infinite (the default) where the
+    /// law cannot tell, which makes the integrator evaluate every Newton iterate.
+    fn force_curvature(
+        &self,
+        s_m: f64,
+        cracked: bool,
+        delta_m: f64,
+    ) -> Result<(f64, f64, f64), String> {
+        self.force(s_m, cracked, delta_m)
+            .map(|(f, k)| (f, k, f64::INFINITY))
+    }
+    /// Friction coefficient, central film thickness and the film's upper limit h_c^max of
+    /// eq. 2 (m; zeros when dry) at `force_n`. The mesh evaluates them once per time step,
+    /// at the tooth force of the step's first Newton iterate (the Newmark predictor with the
+    /// last acceleration, an O(dt^3) estimate of the new force), so the remaining iterations
+    /// need only [`PairLaw::force`].
+    fn surface(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<Surface, String>;
     /// Extra damping of the pair seen at the mesh deflection rate (N s/m), e.g. the film's
     /// quasi-static squeeze damping; zero by default.
     fn damping(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<f64, String> {
@@ -29,6 +40,28 @@ pub trait PairLaw {
     /// none by default.
     fn film_arm(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<FilmArm, String> {
         Ok(FilmArm::NONE)
+    }
+}
+
+/// What a tooth pair's surfaces do at a load: friction and film.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surface {
+    /// Friction coefficient |mu| (eq. 18).
+    pub mu: f64,
+    /// Central film thickness (m).
+    pub h_c_m: f64,
+    /// Upper limit h_c^max of the central film in eq. 2 (m).
+    pub h_c_max_m: f64,
+}
+
+impl Surface {
+    /// Dry contact with Coulomb friction `mu`.
+    pub fn dry(mu: f64) -> Self {
+        Surface {
+            mu,
+            h_c_m: 0.0,
+            h_c_max_m: 0.0,
+        }
     }
 }
 
@@ -121,7 +154,7 @@ struct Slot {
     /// end, its parameters at the previous step's force): force f0 + k delta; (0, 0) without
     /// an arm and in the run's first step, where the arm starts relaxed
     arm_line: (f64, f64),
-    /// friction coefficient at the step's first iterate (see `PairLaw::friction`)
+    /// friction coefficient at the step's first iterate (see `PairLaw::surface`)
     mu: f64,
     /// central film and eq. 2's h_c^max at the step's first iterate (m)
     h_c: f64,
@@ -182,6 +215,33 @@ pub struct GearMesh<P> {
     t_prepared_s: f64,
     /// Whether friction and film still have to be evaluated in this step.
     friction_pending: bool,
+    /// What the latest evaluation knows about its neighbourhood, for
+    /// [`MeshLaw::advance_linear`].
+    local: Local,
+}
+
+/// The latest evaluation's local expansion (see [`MeshLaw::advance_linear`]): valid only in
+/// contact, outside the damping ramp, with every pair curvature known.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Local {
+    valid: bool,
+    /// sign of the deflection and |delta| (m)
+    sign: f64,
+    delta_abs_m: f64,
+    /// sum of the pair curvatures d2F/d|delta|2 and of the slopes (N/m^2, N/m)
+    curvature_sum: f64,
+    k_total: f64,
+    /// damping coefficient (N s/m) and force (N) of the mesh
+    c: f64,
+    f_damp: f64,
+    /// per slot: d2F/d|delta|2 (N/m^2), d share / d eps (1/m), film arm slope (N/m) and
+    /// force (N), tooth force partials d/d eps (N/m) and d/d eps_dot (N s/m)
+    curvature: [f64; 2],
+    d_share: [f64; 2],
+    arm_k: [f64; 2],
+    arm_f: [f64; 2],
+    d_pair_d_eps: [f64; 2],
+    d_pair_d_epsdot: [f64; 2],
 }
 
 impl<P: PairLaw> GearMesh<P> {
@@ -211,6 +271,7 @@ impl<P: PairLaw> GearMesh<P> {
             last_delta_m: f64::NAN,
             t_prepared_s: f64::NAN,
             friction_pending: true,
+            local: Local::default(),
         }
     }
 
@@ -262,13 +323,13 @@ impl<P: PairLaw> GearMesh<P> {
         self.t_prepared_s = m.t_prepared_s;
     }
 
-    /// Load sharing at a positive deflection: forces and slopes per slot.
+    /// Load sharing at a positive deflection: forces, slopes and curvatures per slot.
     #[inline(always)]
-    fn pair_forces(&self, delta: f64) -> Result<[(f64, f64); 2], String> {
-        let mut out = [(0.0, 0.0); 2];
+    fn pair_forces(&self, delta: f64) -> Result<[(f64, f64, f64); 2], String> {
+        let mut out = [(0.0, 0.0, 0.0); 2];
         for (o, slot) in out.iter_mut().zip(self.slots.iter()) {
             if let Some(sl) = slot {
-                *o = self.law.force(sl.s_m, sl.cracked, delta)?;
+                *o = self.law.force_curvature(sl.s_m, sl.cracked, delta)?;
             }
         }
         Ok(out)
@@ -354,6 +415,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                 *s = sl.s_m;
             }
         }
+        self.local.valid = false;
         let delta = self.deflection_m(eps_m);
         if delta == 0.0 {
             // teeth apart: no force, the films unload; the last film estimate is kept for
@@ -363,32 +425,32 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             return Ok(ev);
         }
         let sign = delta.signum();
-        let mut forces = self.pair_forces(delta.abs())?;
-        // film arms (standard-linear-solid pairs) add to the steady springs
-        for ((f, a), slot) in forces
-            .iter_mut()
-            .zip(self.last_arm.iter_mut())
-            .zip(self.slots.iter())
-        {
-            let Some(sl) = slot else {
-                *a = (u32::MAX, 0.0);
+        let delta_abs = delta.abs();
+        let mut forces = self.pair_forces(delta_abs)?;
+        // film arms (standard-linear-solid pairs) add to the steady springs; they are linear
+        // in delta, so the curvature stays the steady springs'
+        let l = &mut self.local;
+        for j in 0..2 {
+            let Some(sl) = &self.slots[j] else {
+                self.last_arm[j] = (u32::MAX, 0.0);
                 continue;
             };
             let (f0, k) = sl.arm_line;
-            let fa = f0 + k * delta.abs();
-            f.0 += fa;
-            f.1 += k;
-            *a = (sl.tooth, fa);
+            let fa = f0 + k * delta_abs;
+            (l.arm_k[j], l.arm_f[j]) = (k, fa);
+            forces[j].0 += fa;
+            forces[j].1 += k;
+            self.last_arm[j] = (sl.tooth, fa);
         }
-        self.last_delta_m = delta.abs();
-        let k_total: f64 = forces.iter().map(|f| f.1).sum();
-        let f_el: f64 = forces.iter().map(|f| f.0).sum();
+        self.last_delta_m = delta_abs;
+        let k_total = forces[0].1 + forces[1].1;
+        let f_el = forces[0].0 + forces[1].0;
+        let curvature_sum = forces[0].2 + forces[1].2;
+        let curved = curvature_sum.is_finite();
         // damping ramped in over damping_ramp_m (continuity at first contact)
-        let (ramp, d_ramp_d_eps) = if delta.abs() < self.damping_ramp_m {
-            (
-                delta.abs() / self.damping_ramp_m,
-                sign / self.damping_ramp_m,
-            )
+        let in_ramp = delta_abs < self.damping_ramp_m;
+        let (ramp, d_ramp_d_eps) = if in_ramp {
+            (delta_abs / self.damping_ramp_m, sign / self.damping_ramp_m)
         } else {
             (1.0, 0.0)
         };
@@ -410,37 +472,103 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         ev.mesh_force_n = total;
         ev.d_force_d_eps = k_total + c_full * d_ramp_d_eps * eps_dot_m_s;
         ev.d_force_d_epsdot = c;
+        (l.sign, l.delta_abs_m, l.curvature_sum) = (sign, delta_abs, curvature_sum);
+        (l.k_total, l.c, l.f_damp) = (k_total, c, f_damp);
         let mut film_upper: f64 = 0.0;
         for j in 0..2 {
-            let Some(sl) = self.slots[j] else { continue };
-            let (fj, kj) = forces[j];
+            let Some(sl) = &mut self.slots[j] else {
+                continue;
+            };
+            let (fj, kj, cj) = forces[j];
             // the damping force is shared in proportion to the pair stiffness (eq. 13's LDF)
             let share = if k_total > 0.0 { kj / k_total } else { 0.5 };
+            // d share / d eps (the pairs' curvatures move the shares)
+            let d_share = if k_total > 0.0 && curved {
+                sign * (cj * k_total - kj * curvature_sum) / (k_total * k_total)
+            } else {
+                0.0
+            };
             let f_pair = sign * fj + f_damp * share;
             ev.tooth_force_n[j] = f_pair;
             self.last_force[j] = (sl.tooth, f_pair.abs());
             if self.friction_pending {
-                // friction first: a map law reuses its lookup for the film
-                let mu = self.law.friction(sl.s_m, sl.cracked, f_pair.abs())?;
-                let (h_c, h_up) = self.law.film(sl.s_m, sl.cracked, f_pair.abs())?;
-                let slot = self.slots[j].as_mut().expect("slot checked above");
-                (slot.mu, slot.h_c, slot.h_up) = (mu, h_c, h_up);
+                let sf = self.law.surface(sl.s_m, sl.cracked, f_pair.abs())?;
+                (sl.mu, sl.h_c, sl.h_up) = (sf.mu, sf.h_c_m, sf.h_c_max_m);
             }
-            let sl = self.slots[j].expect("slot checked above");
             let mu = sl.mu;
             ev.mu[j] = mu;
             ev.h_c_m[j] = sl.h_c;
             film_upper = film_upper.max(sl.h_up);
-            // F_x = mu |F| sign(u_s); d f_pair / d eps = kj (+ ramp term), either flank
+            // F_x = mu |F| sign(u_s); d f_pair / d eps = kj (+ ramp and share terms)
             let fs = f_pair.signum();
             ev.friction_n[j] = mu * f_pair.abs() * sl.slide_sign;
-            let d_pair_d_eps = kj + c_full * d_ramp_d_eps * eps_dot_m_s * share;
-            let dfx_dabs = mu * sl.slide_sign;
-            ev.d_friction_d_eps[j] = dfx_dabs * fs * d_pair_d_eps;
-            ev.d_friction_d_epsdot[j] = dfx_dabs * fs * c * share;
+            let d_pair_d_eps = kj + c_full * d_ramp_d_eps * eps_dot_m_s * share + f_damp * d_share;
+            let d_pair_d_epsdot = c * share;
+            let dfx_dabs = mu * sl.slide_sign * fs;
+            ev.d_friction_d_eps[j] = dfx_dabs * d_pair_d_eps;
+            ev.d_friction_d_epsdot[j] = dfx_dabs * d_pair_d_epsdot;
+            (l.curvature[j], l.d_share[j]) = (cj, d_share);
+            (l.d_pair_d_eps[j], l.d_pair_d_epsdot[j]) = (d_pair_d_eps, d_pair_d_epsdot);
         }
+        l.valid = curved && !in_ramp;
         self.friction_pending = false;
         self.film_upper_pending_m = film_upper;
         Ok(ev)
+    }
+
+    /// Moves the latest evaluation by (d_eps, d_epsdot) along its tangent. Taylor remainders
+    /// (half the second derivative times the squared increments) of the mesh force and the
+    /// two friction forces: the pair curvatures from the laws, the share terms of eq. 13's
+    /// load sharing with d2 share estimated as 2 |d share| |sum curvature| / k_total.
+    fn advance_linear(
+        &mut self,
+        ev: &mut MeshEvaluation,
+        d_eps: f64,
+        d_epsdot: f64,
+        accept: &dyn Fn([f64; 3]) -> bool,
+    ) -> bool {
+        let l = &self.local;
+        if !l.valid {
+            return false;
+        }
+        // the step must stay on this smooth branch: in contact, outside the damping ramp,
+        // the mesh and every tooth force keeping their sign with margin
+        let delta_abs = l.delta_abs_m + l.sign * d_eps;
+        let d_force = ev.d_force_d_eps * d_eps + ev.d_force_d_epsdot * d_epsdot;
+        if delta_abs < self.damping_ramp_m || d_force.abs() > 0.5 * ev.mesh_force_n.abs() {
+            return false;
+        }
+        let (e2, ed) = (d_eps * d_eps, (d_eps * d_epsdot).abs());
+        let mut rem = [0.5 * l.curvature_sum.abs() * e2, 0.0, 0.0];
+        let mut d_pair = [0.0; 2];
+        for j in 0..2 {
+            if self.slots[j].is_none() {
+                continue;
+            }
+            d_pair[j] = l.d_pair_d_eps[j] * d_eps + l.d_pair_d_epsdot[j] * d_epsdot;
+            if d_pair[j].abs() > 0.5 * ev.tooth_force_n[j].abs() {
+                return false;
+            }
+            let d2_share = 2.0 * l.d_share[j].abs() * l.curvature_sum.abs() / l.k_total;
+            let pair = 0.5 * (l.curvature[j].abs() + l.f_damp.abs() * d2_share) * e2
+                + l.c * l.d_share[j].abs() * ed;
+            rem[j + 1] = ev.mu[j] * pair;
+        }
+        if !accept(rem) {
+            return false;
+        }
+        ev.mesh_force_n += d_force;
+        for j in 0..2 {
+            let Some(sl) = &self.slots[j] else { continue };
+            ev.tooth_force_n[j] += d_pair[j];
+            // mu |F| sign(u_s) is linear in F while F keeps its sign
+            ev.friction_n[j] +=
+                ev.d_friction_d_eps[j] * d_eps + ev.d_friction_d_epsdot[j] * d_epsdot;
+            self.last_force[j] = (sl.tooth, ev.tooth_force_n[j].abs());
+            self.last_arm[j] = (sl.tooth, l.arm_f[j] + l.arm_k[j] * l.sign * d_eps);
+        }
+        self.last_delta_m = delta_abs;
+        self.local.valid = false;
+        true
     }
 }

@@ -9,6 +9,6 @@ pub mod model;
 pub mod newmark;
 pub mod run;
 
-pub use mesh::{FilmArm, GearMesh, PairLaw};
+pub use mesh::{FilmArm, GearMesh, PairLaw, Surface};
 pub use model::{MeshEvaluation, MeshLaw, Plant, NDOF};
 pub use newmark::{DynamicsError, Newmark, State, StepOutput};

@@ -77,6 +77,22 @@ pub trait MeshLaw {
     fn arms(&self) -> [(f64, f64); 2];
     /// Forces at deflection `eps_m` and its rate `eps_dot_m_s`.
     fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, String>;
+    /// Move the latest evaluation `ev` by (`d_eps`, `d_epsdot`) along its tangent, without
+    /// evaluating again: the integrator's last Newton update when the linearisation error
+    /// is below its tolerance. `accept` gets estimates of the Taylor remainders (N) of the
+    /// mesh force and the two friction forces; if it refuses, or the mesh cannot estimate
+    /// them (a kink nearby, a law without curvature), the answer is `false` and nothing
+    /// changes. On `true`, `ev` and the mesh's memory are those of an evaluation at the
+    /// moved point, to first order.
+    fn advance_linear(
+        &mut self,
+        _ev: &mut MeshEvaluation,
+        _d_eps: f64,
+        _d_epsdot: f64,
+        _accept: &dyn Fn([f64; 3]) -> bool,
+    ) -> bool {
+        false
+    }
 }
 
 impl Plant {

@@ -92,7 +92,14 @@ pub struct Newmark {
     pub tol_m: f64,
     /// Newton iteration cap.
     pub max_iter: usize,
+    /// End Newton with a linearised last update ([`MeshLaw::advance_linear`]) when its
+    /// estimated error is below `tol_m / 8`: usually one mesh evaluation per step instead of
+    /// two. `false` evaluates at every iterate (the reference the tests compare with).
+    pub linear_acceptance: bool,
 }
+
+/// Safety factor of the linear acceptance on its Taylor-remainder estimate.
+const LINEAR_SAFETY: f64 = 8.0;
 
 #[inline]
 fn dot(a: &[f64; NDOF], b: &[f64; NDOF]) -> f64 {
@@ -120,6 +127,7 @@ impl Newmark {
             a_da: dot(&plant.a, &g_a),
             tol_m: 1e-13,
             max_iter: 100,
+            linear_acceptance: true,
         }
     }
 
@@ -207,12 +215,13 @@ impl Newmark {
         // Newton on R(eps) = eps - eps_free + a_da Phi - a_db1 Ff1 - a_db2 Ff2 = 0, safeguarded
         // by bisection: R is piecewise smooth (the backlash kinks of eq. 2, pairs entering),
         // where plain Newton can cycle; a bracket [lo, hi] with R(lo) < 0 < R(hi) is kept.
-        let mut eps = dot(a, &state.q) + dt * dot(a, &state.v);
+        // first iterate: the Newmark predictor with a_{n+1} = a_n, O(dt^3) off
+        let mut eps = eps_hat + BETA * dt * dt * dot(a, &state.a);
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         let mut iterations = 0;
         let ev = loop {
             let eps_dot = epsdot_hat + c1 * (eps - eps_hat);
-            let ev = law
+            let mut ev = law
                 .evaluate(eps, eps_dot)
                 .map_err(|m| DynamicsError::Contact {
                     time_s: t_new,
@@ -241,7 +250,9 @@ impl Newmark {
             let mut next = eps - res / jac;
             // a step below round-off (next == eps) ends the iteration below; any other step
             // that leaves the open bracket is replaced by bisection (no cycling at kinks)
-            if next != eps && !(next > lo && next < hi) && lo.is_finite() && hi.is_finite() {
+            let bisect =
+                next != eps && !(next > lo && next < hi) && lo.is_finite() && hi.is_finite();
+            if bisect {
                 next = 0.5 * (lo + hi);
             }
             let step = next - eps;
@@ -251,6 +262,17 @@ impl Newmark {
                 // k tol_m ~ 1e-4 N, 1e-8 of the load, at a third of the step's cost); the state
                 // below is recovered from these forces, so it satisfies the step equation
                 break ev;
+            }
+            if self.linear_acceptance && !bisect {
+                // the update's own error, |R''| step^2 / (2 |R'|), from the mesh's Taylor
+                // remainders: below the tolerance, the linearised forces at `next` stand
+                let tol = self.tol_m / LINEAR_SAFETY;
+                let accept = |rem: [f64; 3]| {
+                    (a_da * rem[0] + a_db1.abs() * rem[1] + a_db2.abs() * rem[2]) <= tol * jac.abs()
+                };
+                if law.advance_linear(&mut ev, step, c1 * step, &accept) {
+                    break ev;
+                }
             }
             eps = next;
             if iterations >= self.max_iter {

@@ -70,6 +70,9 @@ pub struct MapLookup {
     coef: Vec<[f64; 4]>,
     /// 1 / (u[j + 1] - u[j]) per load cell.
     inv_h: Vec<f64>,
+    /// The load nodes F_j (N) and 1 / (F_j+1 - F_j) per load cell (1/N).
+    f_nodes: Vec<f64>,
+    inv_df: Vec<f64>,
     /// u[0] and the mean cells per unit u, for the first guess of the load cell.
     u0: f64,
     cells_per_u: f64,
@@ -212,10 +215,14 @@ impl MapLookup {
                 }
             }
         }
+        let f_nodes = g.loads_n.clone();
+        let inv_df = f_nodes.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
         Ok(Self {
             range,
             coef,
             inv_h,
+            f_nodes,
+            inv_df,
             u0: u[0],
             cells_per_u: (nl - 1) as f64 / (u[nl - 1] - u[0]),
             cell_memo: std::cell::Cell::new([(f64::NAN, 0, 0.0); 2]),
@@ -412,14 +419,14 @@ impl MapLookup {
         (k, w)
     }
 
-    /// Load cell j of `force_n` (clamped to the load axis) and the fraction t in [0, 1] of
-    /// u = ln F across it: for tables kept on the map's load nodes (linear in ln F).
+    /// Load cell j of `force_n` (clamped to the load axis) and the fraction t in [0, 1] of F
+    /// across it, linear in F: for tables kept on the map's load nodes that the time loop
+    /// reads once per step and pair (no logarithm; a bisection of the load nodes).
     #[inline(always)]
     pub fn load_fraction(&self, force_n: f64) -> (usize, f64) {
-        let (fmin, fmax) = self.range;
-        let u = force_n.clamp(fmin, fmax).ln();
-        let j = self.load_cell(u);
-        (j, ((u - self.u[j]) * self.inv_h[j]).clamp(0.0, 1.0))
+        let f = &self.f_nodes;
+        let j = f.partition_point(|&x| x <= force_n).clamp(1, f.len() - 1) - 1;
+        (j, ((force_n - f[j]) * self.inv_df[j]).clamp(0.0, 1.0))
     }
 
     /// Load cell j of u = ln F, the same as `cell(&self.u, u)`: a first guess from the
