@@ -215,7 +215,8 @@ struct InverseLaws {
     delta: Vec<f64>,
     cells: Vec<[f64; 6]>,
     /// Cell of the previous evaluation per law: successive calls (Newton iterates,
-    /// neighbouring steps) land in the same or the next cell, so the search is usually O(1).
+    /// neighbouring steps) land in the same or a neighbouring cell, so the search is usually
+    /// O(1).
     hint: Vec<std::cell::Cell<u32>>,
 }
 
@@ -247,31 +248,47 @@ impl InverseLaws {
         self.hint.push(std::cell::Cell::new(0));
     }
 
-    /// F, dF/d delta and d2F/d delta2 of law `l` at `delta_m` >= 0.
+    /// F, dF/d delta and d2F/d delta2 of law `l` at `delta_m` >= 0, and the cell it fell in.
+    /// The search tries cell `guess` and its neighbours first.
     #[inline(always)]
-    fn eval(&self, l: usize, delta_m: f64) -> (f64, f64, f64) {
+    fn eval_from(&self, l: usize, delta_m: f64, guess: usize) -> ((f64, f64, f64), usize) {
         let nc = self.stride - 1;
         let cells = &self.cells[l * nc..(l + 1) * nc];
-        let hint = &self.hint[l];
-        let h0 = (hint.get() as usize).min(nc - 1);
+        let h0 = guess.min(nc - 1);
         let inside = |c: &[f64; 6]| c[0] <= delta_m && delta_m < c[1];
         let j = if inside(&cells[h0]) {
             h0
         } else if h0 + 1 < nc && inside(&cells[h0 + 1]) {
             h0 + 1
+        } else if h0 > 0 && inside(&cells[h0 - 1]) {
+            h0 - 1
         } else {
             let d = &self.delta[l * self.stride..(l + 1) * self.stride];
             let j = d.partition_point(|&x| x <= delta_m).max(1) - 1;
             j.min(nc - 1)
         };
-        hint.set(j as u32);
         let [d0, _, c0, c1, c2, c3] = cells[j];
         let x = delta_m - d0;
         (
-            c0 + x * (c1 + x * (c2 + x * c3)),
-            c1 + x * (2.0 * c2 + x * (3.0 * c3)),
-            2.0 * c2 + x * (6.0 * c3),
+            (
+                c0 + x * (c1 + x * (c2 + x * c3)),
+                c1 + x * (2.0 * c2 + x * (3.0 * c3)),
+                2.0 * c2 + x * (6.0 * c3),
+            ),
+            j,
         )
+    }
+
+    /// [`InverseLaws::eval_from`] for the neighbouring laws `l` and `l + 1` (two position
+    /// nodes, the same tooth) at one deflection. Law `l` starts from its previous cell;
+    /// law `l + 1`, whose cells follow the same load nodes, from the one law `l` found.
+    #[inline(always)]
+    fn eval_pair(&self, l: usize, delta_m: f64) -> [(f64, f64, f64); 2] {
+        let hint = &self.hint[l];
+        let (a, j) = self.eval_from(l, delta_m, hint.get() as usize);
+        hint.set(j as u32);
+        let (b, _) = self.eval_from(l + 1, delta_m, j);
+        [a, b]
     }
 
     /// The ramp slope k_e,0 of law `l`.
@@ -397,7 +414,7 @@ impl PairLaw for MapLaw {
 
     /// F(delta) by linear blending in position of the two neighbouring nodes' inverse laws
     /// (cubic Hermite in delta, so the curvature is that of the blended cubics).
-    #[inline]
+    #[inline(always)]
     fn force_curvature(
         &self,
         s_m: f64,
@@ -411,8 +428,7 @@ impl PairLaw for MapLaw {
             let (k0, k1) = (inv.ramp_slope(l), inv.ramp_slope(l + 1));
             return Ok((0.0, k0 + w * (k1 - k0), 0.0));
         }
-        let (f0, d0, e0) = inv.eval(l, delta_m);
-        let (f1, d1, e1) = inv.eval(l + 1, delta_m);
+        let [(f0, d0, e0), (f1, d1, e1)] = inv.eval_pair(l, delta_m);
         let f = f0 + w * (f1 - f0);
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
             return Err(format!(
@@ -423,7 +439,7 @@ impl PairLaw for MapLaw {
         Ok((f, d0 + w * (d1 - d0), e0 + w * (e1 - e0)))
     }
 
-    #[inline]
+    #[inline(always)]
     fn surface(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<Surface, String> {
         use crate::maps::lookup::{H_C, MU};
         if !self.lookup.lubricated {
@@ -458,7 +474,7 @@ impl PairLaw for MapLaw {
         Ok(squeeze * ratio * ratio)
     }
 
-    #[inline]
+    #[inline(always)]
     fn film_arm(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<FilmArm, String> {
         if self.arms.is_empty() {
             return Ok(FilmArm::NONE);
