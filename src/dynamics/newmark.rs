@@ -7,7 +7,11 @@
 //! only through the scalar deflection eps_d = a . q (eq. 2) and the tooth forces that
 //! depend on it. Eliminating q from the Newmark step equation therefore leaves ONE scalar
 //! equation in eps_d per step, solved by Newton with the exact derivative: the whole step is
-//! a few dozen flops plus the contact evaluations, and nothing is allocated.
+//! a few dozen flops plus the contact evaluations, and nothing is allocated. Starting from
+//! the Newmark predictor with the last acceleration, the first Newton update is usually so
+//! small that its linearisation error (estimated from the pair laws' curvature) is far below
+//! the tolerance: the step then ends without evaluating the mesh again (one evaluation per
+//! step instead of two; see [`Newmark::linear_acceptance`]).
 
 use super::model::{MeshEvaluation, MeshLaw, Plant, NDOF};
 use thiserror::Error;

@@ -1159,9 +1159,10 @@ impl EhlWorkspace {
 
     /// Newton iterations from the current (p, hc). Ok((eps_p, eps_w)) on convergence.
     ///
-    /// Globalisation: the step is cut to keep the film positive, then backtracked on the
-    /// Newton decrement `|M^-1 F|` (M = banded preconditioner of the current iterate), with
-    /// the active set frozen during the line search.
+    /// Globalisation: the step is only cut so that the film stays positive (at most 3/4 of
+    /// the way to h = 0 at any node); there is no line search. Robustness comes from the
+    /// starting points (warm starts, nested grids, load continuation) and the drivers'
+    /// retries.
     fn newton(
         &mut self,
         pr: &Problem,
