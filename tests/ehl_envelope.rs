@@ -123,3 +123,33 @@ fn envelope_newtonian_barus_coarse_grid() {
 fn envelope_default_model_1024_nodes() {
     sweep(Lubricant::m1(5e6), 1024, true, 0.2);
 }
+
+/// The widened domain of `suggested_domain` is always a valid setting, down to loads far
+/// below any map's (1 N on the paper pair at 10000 rpm: a film thicker than the Hertz
+/// half-width, where the rule hits its caps); before the caps were applied in full it gave
+/// x_out/b = 1500 > 1000 there, and a map build for a small torque panicked on it.
+#[test]
+fn suggested_domain_is_always_valid() {
+    let lub = Lubricant::m1(5e6);
+    let base = SolverSettings::default();
+    let mut capped = false;
+    for &force in &[1.0, 10.0, 100.0, 1e3, 1e4, 3e4] {
+        for &rpm in &[100.0, 2400.0, 10000.0] {
+            for &s in &[11.185e-3, 17.956e-3, 24.314e-3] {
+                let c = gear_contact(s, force, rpm);
+                let (x_in, x_out) = SolverSettings::suggested_domain(&c, &lub);
+                capped |= x_out >= 1000.0;
+                let set = SolverSettings {
+                    x_in_over_b: x_in,
+                    x_out_over_b: x_out,
+                    ..base
+                };
+                assert!(
+                    EhlWorkspace::new(&set).is_ok(),
+                    "F = {force} N, {rpm} rpm, s = {s} m: domain [{x_in}, {x_out}] b"
+                );
+            }
+        }
+    }
+    assert!(capped, "the sweep reaches the cap of x_out");
+}

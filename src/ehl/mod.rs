@@ -408,7 +408,8 @@ impl SolverSettings {
     /// Domain `[x_in/b, x_out/b]` wide enough that the solution is fully flooded (independent
     /// of the inlet position) at the given operating point. With `l = sqrt(2 R h_c)/b`, `h_c`
     /// from the Moes fit (the inlet pressure build-up scales like `sqrt(2 R h)`):
-    /// `x_in/b = -max(4.5, 24 l)` (capped at -1000) and `x_out/b = 1.5 sqrt(1 + l^2)`.
+    /// `x_in/b = -max(4.5, 24 l)` and `x_out/b = 1.5 sqrt(1 + l^2)`, both capped at 1000 in
+    /// magnitude (the settings' valid range; only very light loads reach the caps).
     ///
     /// Why so wide: the film converges slowly with the inlet distance. Measured on the paper's
     /// gear at the pitch point (2400 rpm, N = 1025): with the former `max(4.5, 3 l)` the film
@@ -429,7 +430,7 @@ impl SolverSettings {
         let l = (2.0 * c.r_eq_m * hc).sqrt() / c.hertz_b_m();
         (
             -(4.5f64).max(24.0 * l).min(1000.0),
-            1.5 * (1.0 + l * l).sqrt().min(1000.0),
+            (1.5 * (1.0 + l * l).sqrt()).min(1000.0),
         )
     }
 

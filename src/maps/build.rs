@@ -118,7 +118,17 @@ pub fn solve_point(
     );
     let want = crate::contact::settings_for(&solver.settings, &c, &solver.lub);
     if ws.settings() != &want {
-        *ws = EhlWorkspace::new(&want).expect("validated config gives valid EHL settings");
+        match EhlWorkspace::new(&want) {
+            Ok(w) => *ws = w,
+            // a failed point with the reason, never a panic of the whole build
+            Err(e) => {
+                return PointResult {
+                    index,
+                    lubricated: Err(e.to_string()),
+                    dry: (i_speed == 0).then(|| Err(e.to_string())),
+                }
+            }
+        }
     }
     let lubricated = ws
         .solve_steady(&c, &solver.lub)
