@@ -217,8 +217,10 @@ impl GearPair {
     /// the second slot is `None` in single contact. Allocation-free.
     pub fn pairs_in_contact(&self, theta_rad: f64) -> [Option<PairInContact>; 2] {
         let zp = self.pinion.teeth;
-        let circumference = zp as f64 * self.base_pitch_m; // = 2 pi r_bp
-                                                           // rem_euclid by floor (fmod is a software loop here); the guards keep it in range
+        // = 2 pi r_bp
+        let circumference = zp as f64 * self.base_pitch_m;
+        // travel = x rem_euclid circumference, by floor (fmod is a software loop on this
+        // target); the guards keep it in [0, circumference) against rounding
         let x = self.pinion.base_m * theta_rad;
         let mut travel = x - circumference * (x / circumference).floor();
         if travel >= circumference {
