@@ -153,3 +153,35 @@ fn suggested_domain_is_always_valid() {
     }
     assert!(capped, "the sweep reaches the cap of x_out");
 }
+
+/// A film thicker than the Hertz width: a map point of a 5 N m torque's map (1 % of the
+/// paper's; 22.75 N at s = 12.313 mm, 2400 rpm, M = 0.017, h_c about 3 b). Its widened domain
+/// [-1000, ~138] b puts 1.1 b between the 1025 nodes, more than the Hertz half-width of the
+/// load continuation's first stage (0.32 b at 10 % of the load): a Hertz start on the nodes
+/// inside it carried no load, and the solve failed at its first iteration. It must converge
+/// and agree with a grid four times finer.
+#[test]
+fn film_thicker_than_the_contact_on_a_coarse_wide_grid() {
+    use tribogear::config::Config;
+    use tribogear::contact::{lubricant, settings_for, solver_settings, GearContact};
+    use tribogear::stiffness::mesh::MeshStiffness;
+    let cfg = Config::paper();
+    let pair = MeshStiffness::from_config(&cfg, 0.0).unwrap().pair.clone();
+    let c = GearContact::new(&cfg, &pair).input(22.75, 12.313e-3, 2400.0);
+    let lub = lubricant(&cfg);
+    let set = settings_for(&solver_settings(&cfg), &c, &lub);
+    assert!(set.x_in_over_b <= -999.0 && set.nodes == 1025, "{set:?}");
+    let solve = |nodes: usize| {
+        let s = SolverSettings { nodes, ..set };
+        EhlWorkspace::new(&s).unwrap().solve_steady(&c, &lub)
+    };
+    let coarse = solve(1025).expect("1025 nodes");
+    let fine = solve(4097).expect("4097 nodes");
+    assert!(
+        coarse.h_c_m > 2.0 * c.hertz_b_m(),
+        "h_c {:e} m",
+        coarse.h_c_m
+    );
+    let rel = (coarse.h_c_m - fine.h_c_m).abs() / fine.h_c_m;
+    assert!(rel < 1e-3, "h_c {:e} vs {:e} m", coarse.h_c_m, fine.h_c_m);
+}

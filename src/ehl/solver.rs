@@ -838,10 +838,12 @@ impl EhlWorkspace {
         Ok(it)
     }
 
-    /// Hertz pressure of `frac` of the load as initial guess.
+    /// Hertz pressure of `frac` of the load as initial guess. On a grid too coarse for the
+    /// Hertz zone (very light loads on a widely extended domain: half-width below two node
+    /// spacings) the same load is spread over two spacings, so that nodes carry it.
     fn init_hertz(&mut self, c: &ContactInput, pr: &Problem, frac: f64) {
         let wr = frac * c.w_n_per_m() / pr.sc.w;
-        let a = (wr / pr.geo).sqrt(); // b/b_r, b^2 ~ w R
+        let a = (wr / pr.geo).sqrt().max(2.0 * self.dx); // b/b_r, b^2 ~ w R
         let pm = wr / a;
         for (p, &x) in self.p.iter_mut().zip(self.x.iter()) {
             let t = x / a;

@@ -146,8 +146,10 @@ pub struct ContactMap {
 /// forcing term (results move within the solver tolerance; the paper case's DTE RMS by 1e-4).
 /// 5: transient steps keep the preconditioner's factorisation across active-set changes
 /// (low-rank updates) with a forcing term loosened near convergence (transient results move
-/// within the solver tolerance; steady solves bit-identical).
-pub const EHL_SOLVER_REVISION: i64 = 5;
+/// within the solver tolerance; steady solves bit-identical). 6: the Hertz start spreads its
+/// load over at least two node spacings (coarse grids of light loads; steady results of about
+/// half the paper map's points move within the solver tolerance, h0 by < 3e-6 relative).
+pub const EHL_SOLVER_REVISION: i64 = 6;
 
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
 /// (gear, material, lubricant, EHL settings, map axes, the crack's shape, the torque that
