@@ -101,9 +101,14 @@ impl PairLaw for HertzLaw {
         Ok((k * delta_m, k))
     }
     #[inline]
-    fn force_curvature(&self, s_m: f64, cracked: bool, d: f64) -> Result<(f64, f64, f64), String> {
+    fn force_curvature(
+        &self,
+        s_m: f64,
+        cracked: bool,
+        delta_m: f64,
+    ) -> Result<(f64, f64, f64), String> {
         // linear in the deflection
-        self.force(s_m, cracked, d).map(|(f, k)| (f, k, 0.0))
+        self.force(s_m, cracked, delta_m).map(|(f, k)| (f, k, 0.0))
     }
     #[inline]
     fn surface(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<Surface, String> {

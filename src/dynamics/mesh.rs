@@ -234,12 +234,10 @@ struct Local {
     /// damping coefficient (N s/m) and force (N) of the mesh
     c: f64,
     f_damp: f64,
-    /// per slot: d2F/d|delta|2 (N/m^2), d share / d eps (1/m), film arm slope (N/m) and
-    /// force (N), tooth force partials d/d eps (N/m) and d/d eps_dot (N s/m)
+    /// per slot: d2F/d|delta|2 (N/m^2), d share / d eps (1/m), tooth force partials
+    /// d/d eps (N/m) and d/d eps_dot (N s/m)
     curvature: [f64; 2],
     d_share: [f64; 2],
-    arm_k: [f64; 2],
-    arm_f: [f64; 2],
     d_pair_d_eps: [f64; 2],
     d_pair_d_epsdot: [f64; 2],
 }
@@ -437,7 +435,6 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             };
             let (f0, k) = sl.arm_line;
             let fa = f0 + k * delta_abs;
-            (l.arm_k[j], l.arm_f[j]) = (k, fa);
             forces[j].0 += fa;
             forces[j].1 += k;
             self.last_arm[j] = (sl.tooth, fa);
@@ -565,7 +562,9 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             ev.friction_n[j] +=
                 ev.d_friction_d_eps[j] * d_eps + ev.d_friction_d_epsdot[j] * d_epsdot;
             self.last_force[j] = (sl.tooth, ev.tooth_force_n[j].abs());
-            self.last_arm[j] = (sl.tooth, l.arm_f[j] + l.arm_k[j] * l.sign * d_eps);
+            // the arm is the line f0 + k |delta| (evaluated as in `evaluate`, then moved)
+            let (f0, k) = sl.arm_line;
+            self.last_arm[j] = (sl.tooth, f0 + k * l.delta_abs_m + k * l.sign * d_eps);
         }
         self.last_delta_m = delta_abs;
         self.local.valid = false;

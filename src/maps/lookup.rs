@@ -424,9 +424,11 @@ impl MapLookup {
     /// reads once per step and pair (no logarithm; a bisection of the load nodes).
     #[inline(always)]
     pub fn load_fraction(&self, force_n: f64) -> (usize, f64) {
-        let f = &self.f_nodes;
-        let j = f.partition_point(|&x| x <= force_n).clamp(1, f.len() - 1) - 1;
-        (j, ((force_n - f[j]) * self.inv_df[j]).clamp(0.0, 1.0))
+        let j = cell(&self.f_nodes, force_n);
+        (
+            j,
+            ((force_n - self.f_nodes[j]) * self.inv_df[j]).clamp(0.0, 1.0),
+        )
     }
 
     /// Load cell j of u = ln F, the same as `cell(&self.u, u)`: a first guess from the
