@@ -11,7 +11,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use tribogear::config::Config;
 use tribogear::dynamics::laws::{
-    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable, SurrogateFilm,
+    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, LightLoad, MapLaw, StiffnessTable,
+    SurrogateFilm,
 };
 use tribogear::dynamics::run::{run, static_start, RunSettings};
 use tribogear::dynamics::{GearMesh, MeshLaw, Newmark};
@@ -68,7 +69,9 @@ fn bench(c: &mut Criterion) {
         MapLookup::new(&map, 2400.0, true, cfg.maps.clamp).unwrap(),
         table,
         None,
+        &LightLoad::from_config(&cfg, &pair),
     )
+    .unwrap()
     .with_film(SurrogateFilm::from_config(&cfg));
     let mut mesh = GearMesh::new(pair.clone(), tdc, omega, cfg.gear.backlash_m, cm, Some(0));
     let mut st = start;

@@ -9,7 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use tribogear::config::Config;
 use tribogear::dynamics::laws::{
-    mesh_damping_n_s_per_m, plant_from_config, MapLaw, StiffnessTable,
+    mesh_damping_n_s_per_m, plant_from_config, LightLoad, MapLaw, StiffnessTable,
 };
 use tribogear::dynamics::run::static_start;
 use tribogear::dynamics::{GearMesh, Newmark};
@@ -47,7 +47,9 @@ fn bench(c: &mut Criterion) {
         lookup.clone(),
         StiffnessTable::new(&structure, 2049).unwrap(),
         None,
-    );
+        &LightLoad::from_config(&cfg, &pair),
+    )
+    .unwrap();
     let omega = rpm_to_rad_s(2400.0);
     let mut mesh = GearMesh::new(
         pair,

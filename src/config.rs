@@ -186,6 +186,20 @@ pub struct DynamicsConfig {
     /// Film dynamics of the TDC surrogate.
     #[serde(default)]
     pub film_dynamics: FilmDynamics,
+    /// Tooth force (N) below which a pair's force-deflection law (eq. 12) is a linear ramp
+    /// to zero: where eq. 2's film "generates contact force". Each pair's h_c^max is its own
+    /// film gap at this force (src/dynamics/laws.rs). A regularisation of the
+    /// hydrodynamic tail, not data: results converge as it goes to zero
+    /// (tests/film_onset.rs), and it must keep the onset film below the backlash.
+    #[serde(default = "default_contact_onset_force_n")]
+    pub contact_onset_force_n: f64,
+}
+
+/// Default of [`DynamicsConfig::contact_onset_force_n`] (N): 1 N per mm of the paper's
+/// 30 mm face, 0.3 % of its nominal tooth force; the onset film (~40 um) stays well below
+/// the 120 um backlash.
+pub fn default_contact_onset_force_n() -> f64 {
+    30.0
 }
 
 /// Operating point.
@@ -482,6 +496,12 @@ impl Config {
             d.dry_friction_coefficient,
             "[0, 1]",
             "",
+        );
+        c.real(
+            "dynamics.contact_onset_force_n",
+            d.contact_onset_force_n,
+            "(0, 1e5]",
+            "N",
         );
         let o = &self.operating;
         c.real(

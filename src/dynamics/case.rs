@@ -3,7 +3,8 @@
 //! is generic over the pair law, so every model runs the same monomorphised code.
 
 use super::laws::{
-    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, MapLaw, StiffnessTable, SurrogateFilm,
+    mesh_damping_n_s_per_m, plant_from_config, HertzLaw, LightLoad, MapLaw, StiffnessTable,
+    SurrogateFilm,
 };
 use super::mesh::{GearMesh, PairLaw};
 use super::model::{MeshLaw, Plant};
@@ -49,6 +50,19 @@ pub enum CaseError {
     /// Static load sharing failed.
     #[error("static load sharing failed: {0}")]
     StaticSharing(String),
+    /// The map's pair law cannot be built.
+    #[error(transparent)]
+    Law(#[from] super::laws::LawError),
+    /// A pair's film at the onset force is as thick as the backlash (eq. 2 has no free play).
+    #[error("the film gap at which a pair starts to carry load ({film_m:e} m at dynamics.contact_onset_force_n = {onset_n} N) is not below gear.backlash_m = {backlash_m:e} m: raise the onset force")]
+    OnsetFilmExceedsBacklash {
+        /// Largest onset film gap (m).
+        film_m: f64,
+        /// Onset force (N).
+        onset_n: f64,
+        /// Backlash (m).
+        backlash_m: f64,
+    },
 }
 
 /// Static load sharing of `law` at pinion angle `theta`: the mesh deflection at which the pairs
@@ -218,7 +232,8 @@ pub fn map_law(
     lubricated: bool,
 ) -> Result<MapLaw, CaseError> {
     map.check_physics(cfg, "(given map)")?;
-    Ok(MapLaw::new(
+    let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    let law = MapLaw::new(
         MapLookup::new(
             map,
             cfg.operating.pinion_speed_rpm,
@@ -227,8 +242,17 @@ pub fn map_law(
         )?,
         table,
         (!lubricated).then_some(cfg.dynamics.dry_friction_coefficient),
-    )
-    .with_film(SurrogateFilm::from_config(cfg)))
+        &LightLoad::from_config(cfg, &pair),
+    )?
+    .with_film(SurrogateFilm::from_config(cfg));
+    if law.gap_datum_m() >= cfg.gear.backlash_m {
+        return Err(CaseError::OnsetFilmExceedsBacklash {
+            film_m: law.gap_datum_m(),
+            onset_n: cfg.dynamics.contact_onset_force_n,
+            backlash_m: cfg.gear.backlash_m,
+        });
+    }
+    Ok(law)
 }
 
 /// Run the case of `cfg` (model, crack, speed, torque and window from the config) with the

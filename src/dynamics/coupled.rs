@@ -19,13 +19,12 @@
 //! transient state of a pair is committed only when its step has converged.
 //!
 //! Conventions shared with the surrogate ([`super::laws::MapLaw`]) so that the two differ only
-//! by the contact solution: the approach datum a = h0(F) - h0(F_min) + F_min c_r (h0(F_min)
-//! here from an exact steady solve at the pair's position, where the surrogate interpolates
-//! it), the ramp below the lightest load F_min of the map (a numerical regularisation, not
-//! data; its compliance c_r is the map's at the largest load), eq. 2's h_c^max as the central
-//! film at F_min (exact steady solve), friction and film per step, film limit lagged one step.
-//! A pair's first step in contact (or its first above F_min) has no film history: it is solved
-//! steady.
+//! by the contact solution: each pair's own deformation coordination g = F / k_li + h0(F)
+//! with the absolute rigid-body approach h0 (eqs. 2, 12), the mesh deflection measured from
+//! b - D with the surrogate's film allowance D, the linear ramp below the onset force F_on
+//! (here from an exact steady solve at F_on at the pair's position, where the surrogate
+//! interpolates or continues the map), friction and film per step. A pair's first step in
+//! contact (or its first above F_on) has no film history: it is solved steady.
 
 use super::case::{map_law, CaseError, CaseSetup};
 use super::mesh::{PairLaw, Surface};
@@ -164,47 +163,52 @@ struct PairLin {
     cracked: bool,
     /// 1 / k_li (m/N)
     flex_m_per_n: f64,
-    /// lightest map load F_min (N) and the ramp compliance c_r below it (m/N)
-    f_min_n: f64,
-    c_ramp_m_per_n: f64,
-    /// approach datum h0(F_min) at this position (m)
-    h0_ref_m: f64,
+    /// onset force F_on (N), the ramp slope below it k_e(F_on) (N/m) and the gap closure
+    /// g(F_on) = F_on / k_li + h0(F_on) (m)
+    f_on_n: f64,
+    k_on_n_per_m: f64,
+    g_on_m: f64,
+    /// the film allowance D (m): delta = g + D
+    datum_m: f64,
     /// linearisation point: force (N), approach h0 (m), slope dh0/dF (m/N)
     f_lin_n: f64,
     h0_lin_m: f64,
     c_lin_m_per_n: f64,
-    /// friction coefficient and central film at the linearisation point, h_c^max (m)
+    /// friction coefficient and central film (m) at the linearisation point
     mu: f64,
     h_c_m: f64,
-    h_up_m: f64,
     /// squeeze damping seen at the mesh deflection rate (N s/m; quasi-steady film only)
     damping_n_s_per_m: f64,
 }
 
 impl PairLin {
-    /// Contact approach a(F) of the linear law (m).
+    /// Rigid-body approach h0(F) of the linear law (m).
     fn approach_m(&self, f_n: f64) -> f64 {
-        self.h0_lin_m - self.h0_ref_m
-            + self.f_min_n * self.c_ramp_m_per_n
-            + self.c_lin_m_per_n * (f_n - self.f_lin_n)
+        self.h0_lin_m + self.c_lin_m_per_n * (f_n - self.f_lin_n)
     }
 
-    /// F(delta) and dF/d delta: the linear law above F_min, the ramp below.
+    /// Onset deflection (m): where the ramp below F_on reaches zero force.
+    fn onset_m(&self) -> f64 {
+        self.datum_m + self.g_on_m - self.f_on_n / self.k_on_n_per_m
+    }
+
+    /// F(delta) and dF/d delta: the linear law above F_on, the ramp below.
     fn force(&self, delta_m: f64) -> (f64, f64) {
+        let g = delta_m - self.datum_m;
         let k_lin = 1.0 / (self.flex_m_per_n + self.c_lin_m_per_n);
-        // delta = F flex + a(F) solved for F
-        let a0 = self.approach_m(0.0);
-        let f_lin = (delta_m - a0) * k_lin;
-        if f_lin >= self.f_min_n {
+        // g = F flex + h0(F) solved for F
+        let f_lin = (g - self.approach_m(0.0)) * k_lin;
+        if f_lin >= self.f_on_n {
             return (f_lin, k_lin);
         }
-        let k_ramp = 1.0 / (self.flex_m_per_n + self.c_ramp_m_per_n);
-        let f_ramp = delta_m.max(0.0) * k_ramp;
-        if f_ramp < self.f_min_n {
-            (f_ramp, k_ramp)
+        let f_ramp = self.f_on_n + self.k_on_n_per_m * (g - self.g_on_m);
+        if f_ramp <= 0.0 {
+            (0.0, 0.0)
+        } else if f_ramp < self.f_on_n {
+            (f_ramp, self.k_on_n_per_m)
         } else {
-            // between the ramp's end and the linear law's start: held at F_min
-            (self.f_min_n, 0.0)
+            // between the ramp's end and the linear law's start: held at F_on
+            (self.f_on_n, 0.0)
         }
     }
 }
@@ -215,6 +219,8 @@ struct CoupledLaw {
     slots: [Option<PairLin>; 2],
     lubricated: bool,
     coulomb_mu: f64,
+    /// the surrogate's film allowance D (m)
+    datum_m: f64,
 }
 
 impl CoupledLaw {
@@ -233,13 +239,21 @@ impl PairLaw for CoupledLaw {
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
         Ok(self.slot(s_m, cracked)?.force(delta_m))
     }
+    fn gap_datum_m(&self) -> f64 {
+        self.datum_m
+    }
+    fn onset_m(&self, s_m: f64, cracked: bool) -> (f64, f64) {
+        // before the driver sets the step's laws (its first `prepare`): no onset yet
+        self.slot(s_m, cracked)
+            .map(|l| (l.onset_m(), l.onset_m()))
+            .unwrap_or((0.0, 0.0))
+    }
     fn surface(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<Surface, String> {
         if self.lubricated {
             let l = self.slot(s_m, cracked)?;
             Ok(Surface {
                 mu: l.mu,
                 h_c_m: l.h_c_m,
-                h_c_max_m: l.h_up_m,
             })
         } else {
             Ok(Surface::dry(self.coulomb_mu))
@@ -456,6 +470,7 @@ pub fn check(
         map_law(cfg, map, cs.table.clone(), lubricated)?
     };
     let lookup: MapLookup = law.lookup.clone();
+    let datum_m = law.gap_datum_m();
     let mut mesh = cs.mesh(cfg, law);
     let mut state = static_start(plant, cs.k_mean_n_per_m, b);
     nm.initial_acceleration(plant, &mut mesh, &mut state)?;
@@ -493,13 +508,15 @@ pub fn check(
             == (FilmModel::QuasiSteady {
                 squeeze_damper: true,
             });
-    let (f_min, f_max) = lookup.load_range_n();
+    let f_max = lookup.load_range_n().1;
+    let f_on = cfg.dynamics.contact_onset_force_n;
     let mut cmesh = cs.mesh(
         cfg,
         CoupledLaw {
             slots: [None, None],
             lubricated,
             coulomb_mu: cfg.dynamics.dry_friction_coefficient,
+            datum_m,
         },
     );
     cmesh.restore(memory);
@@ -542,13 +559,13 @@ pub fn check(
                 .iter_mut()
                 .find(|t| t.tooth == tooth)
                 .expect("just added");
-            // datum and film limit at this position: exact steady solve at F_min
-            let (h0_ref, _, datum) = solver
-                .steady(&mut t.datum_ws, t.datum_state.as_ref(), f_min, s_m)
+            // the onset at this position: exact steady solve at F_on
+            let (h0_on, c_on, datum) = solver
+                .steady(&mut t.datum_ws, t.datum_state.as_ref(), f_on, s_m)
                 .map_err(|e| CheckError::Contact {
                     time_s: t_new,
                     s_m,
-                    force_n: f_min,
+                    force_n: f_on,
                     source: e,
                 })?;
             cou.contact_solves += 1;
@@ -562,19 +579,19 @@ pub fn check(
                 s_m,
                 cracked,
                 flex_m_per_n: 1.0 / k_li,
-                f_min_n: f_min,
-                c_ramp_m_per_n: c_ramp,
-                h0_ref_m: h0_ref,
-                // a pair without a solution is linearised at F_min (exact: the datum solve)
+                f_on_n: f_on,
+                k_on_n_per_m: 1.0 / (1.0 / k_li + c_on),
+                g_on_m: f_on / k_li + h0_on,
+                datum_m,
+                // a pair without a solution is linearised at F_on (exact: the onset solve)
                 // with the stiffest slope: the passes contract for any slope c_lin with
                 // |c - c_lin| < 1/k_li + c_lin, fastest near the true (heavy-load) slope,
-                // while the light-load compliance c(F_min) would make them crawl
-                f_lin_n: f_min,
-                h0_lin_m: h0_ref,
+                // while the light-load compliance c(F_on) would make them crawl
+                f_lin_n: f_on,
+                h0_lin_m: h0_on,
                 c_lin_m_per_n: c_ramp,
                 mu: datum.mu,
                 h_c_m: datum.h_c_m,
-                h_up_m: if lubricated { datum.h_c_m } else { 0.0 },
                 damping_n_s_per_m: 0.0,
             };
             if let Some(old) = t.lin {
@@ -622,7 +639,7 @@ pub fn check(
                         .map(|x| (x.1, x.2))
                         .unwrap_or((0.0, 0.0));
                     let lin = t.lin.expect("set for every pair in mesh");
-                    if f < lin.f_min_n {
+                    if f < lin.f_on_n {
                         // on the ramp: the law is exact there, no film solve
                         t.pending = None;
                         return Ok((0.0, false));
@@ -637,10 +654,9 @@ pub fn check(
                                 source: e,
                             })?;
                     // deformation-coordination residual as a force
-                    let a_true = sol.h0_m - lin.h0_ref_m + lin.f_min_n * lin.c_ramp_m_per_n;
-                    let res = (a_true - lin.approach_m(f)).abs()
+                    let res = (sol.h0_m - lin.approach_m(f)).abs()
                         / (lin.flex_m_per_n + lin.c_lin_m_per_n)
-                        / f.max(lin.f_min_n);
+                        / f.max(lin.f_on_n);
 
                     let mut next = lin;
                     if t.fresh && (f - lin.f_lin_n).abs() > 1e-9 * f {
@@ -656,7 +672,7 @@ pub fn check(
                     next.f_lin_n = f;
                     next.h0_lin_m = sol.h0_m;
                     (next.mu, next.h_c_m) = (sol.mu, sol.h_c_m);
-                    if (f_tot - f).abs() > 1e-3 * f && f_tot >= lin.f_min_n {
+                    if (f_tot - f).abs() > 1e-3 * f && f_tot >= lin.f_on_n {
                         // the same film at the total force, from the same previous level
                         // (own workspace, on the grid of the pair's history)
                         if let Some(w) = &t.ws {

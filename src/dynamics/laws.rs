@@ -171,15 +171,27 @@ pub fn plant_from_config(cfg: &Config, pair: &GearPair, k_mean_n_per_m: f64) -> 
 /// TDC model (lubricated map: contact compliance, friction coefficient, film and squeeze
 /// damping at the dynamic tooth force).
 ///
-/// Deformation coordination (eq. 12): a pair carrying F deflects
-/// delta = F / k_li(s) + a(F, s), with the contact approach a = h0(F) - h0(F_min) + F_min c_r
-/// above the smallest tabulated load F_min (da/dF = dh0/dF = 1/k_c, eq. 9) and a = F c_r
-/// below it, so that a(0) = 0: the pair starts to carry load at zero deflection. The ramp
-/// compliance c_r is the stiffest tabulated one (at the largest load), so the ramp is short
-/// (about 0.05 um for the paper pair): below 1 % of the nominal load the film's response is a
-/// regularisation, not data. Given the mesh deflection, F comes from the inverse law F(delta),
-/// tabulated at the load nodes with its exact slope dF/d delta = 1/(1/k_li + da/dF) = k_e of
-/// eq. 10 and interpolated by cubic Hermite (no inner iteration).
+/// Deformation coordination per pair (eqs. 2 and 12, see [`PairLaw`]): a pair carrying F at
+/// position s closes its rigid gap by g(F) = F / k_li(s) + h0(F, s), with h0 the absolute
+/// rigid-body approach of eq. 15 (the same log-kernel datum x0 for the film and the dry
+/// contact, so a dry pair starts at g = 0 and a lubricated one at g < 0, separated by its
+/// film). Each pair has its own law: in double contact the entering and the leaving pair
+/// carry what their own films and stiffnesses give at the common eps_d.
+///
+/// Below the map's lightest load F_min the approach is continued by physics, not by the
+/// grid: the dry part by the closed-form line-contact approach (src/ehl/reference.rs)
+/// scaled to the map at F_min, the film by the Moes central-film formula scaled likewise
+/// (the light-load film is rigid-isoviscous, h ~ 1/F, where that formula is exact). Below
+/// the onset force F_on ([`LightLoad::onset_force_n`]) the law is a linear ramp to F = 0
+/// with the slope k_e(F_on), so it is C1 at F_on. Eq. 2's h_c^max of a pair is thus its own
+/// gap at which it starts to carry load, -g_0 = -(g(F_on) - F_on / k_e(F_on)), close to its
+/// central film at F_on (about 40 um at 30 N for the paper pair, rising along the path
+/// with the entrainment speed); no result depends on F_min, and results converge as
+/// F_on -> 0 (tests/film_onset.rs).
+///
+/// Given the mesh deflection, F comes from the inverse law F(delta), tabulated at the load
+/// nodes with its exact slope dF/d delta = 1/(1/k_li + dh0/dF) = k_e of eq. 10 and
+/// interpolated by cubic Hermite (no inner iteration).
 #[derive(Debug, Clone)]
 pub struct MapLaw {
     /// Contact map view at the run's speed.
@@ -199,21 +211,119 @@ pub struct MapLaw {
     /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
     /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
     inverse: InverseLaws,
-    /// eq. 2's h_c^max at every position node (m).
-    h_c_max: Vec<f64>,
+    /// Position nodes.
+    np: usize,
+    /// eq. 2's film allowance D (m): the largest onset gap -g_0 over all laws.
+    datum_m: f64,
+    /// Onset deflection delta_0 = D + g_0 of every law (m), laid out as the inverse laws.
+    onset_m: Vec<f64>,
     /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
     f_max: f64,
     clamps: bool,
 }
 
+/// What a tooth pair does below the lightest load of a map: the physics that continues the
+/// map's approach h0(F) down to the onset force (see [`MapLaw`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightLoad {
+    /// Onset force F_on (N): below it the pair law is a linear ramp to zero.
+    pub onset_force_n: f64,
+    /// Pair geometry (curvature radii, surface speeds along the path).
+    pub pair: GearPair,
+    /// Pinion speed of the lookup (rpm).
+    pub speed_rpm: f64,
+    /// Face width (m), reduced modulus E' (Pa) and log-kernel reference length x0 (m).
+    pub face_width_m: f64,
+    pub e_reduced_pa: f64,
+    pub x0_m: f64,
+    /// Ambient viscosity (Pa s) and pressure-viscosity coefficient (1/Pa).
+    pub eta0_pa_s: f64,
+    pub alpha_pv_per_pa: f64,
+}
+
+impl LightLoad {
+    /// From the configuration, at its speed.
+    pub fn from_config(cfg: &Config, pair: &GearPair) -> Self {
+        Self {
+            onset_force_n: cfg.dynamics.contact_onset_force_n,
+            pair: pair.clone(),
+            speed_rpm: cfg.operating.pinion_speed_rpm,
+            face_width_m: cfg.gear.face_width_m,
+            e_reduced_pa: crate::contact::reduced_modulus_pa(cfg),
+            x0_m: cfg.ehl.kernel_reference_length_m,
+            eta0_pa_s: cfg.lubricant.viscosity_pa_s,
+            alpha_pv_per_pa: cfg.lubricant.pressure_viscosity_per_pa,
+        }
+    }
+
+    /// Closed-form dry approach h0 (m) and dh0/dF (m/N) at (F, s).
+    fn dry(&self, force_n: f64, s_m: f64) -> (f64, f64) {
+        use crate::ehl::reference::{dry_approach_m, dry_compliance_m_per_n};
+        let r = self.pair.kinematics(s_m, 1.0).r_eq_m;
+        let (l, e) = (self.face_width_m, self.e_reduced_pa);
+        (
+            dry_approach_m(force_n / l, r, e, self.x0_m),
+            dry_compliance_m_per_n(force_n, l, r, e, self.x0_m),
+        )
+    }
+
+    /// Moes central film (m) and its dF-derivative (m/N) at (F, s).
+    fn film(&self, force_n: f64, s_m: f64) -> (f64, f64) {
+        use crate::ehl::reference::{dimensionless_groups, moes_central_film_m};
+        let k = self
+            .pair
+            .kinematics(s_m, crate::geometry::rpm_to_rad_s(self.speed_rpm));
+        let h = |f: f64| {
+            let g = dimensionless_groups(
+                f / self.face_width_m,
+                k.r_eq_m,
+                self.e_reduced_pa,
+                self.eta0_pa_s,
+                k.u_entrain_m_s,
+                self.alpha_pv_per_pa,
+            );
+            moes_central_film_m(&g, k.r_eq_m)
+        };
+        let e = 1e-4;
+        let (hp, hm) = (h(force_n * (1.0 + e)), h(force_n * (1.0 - e)));
+        (h(force_n), (hp - hm) / (2.0 * e * force_n))
+    }
+}
+
+/// Why a [`MapLaw`] cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LawError {
+    /// The onset force lies outside (0, largest map load).
+    #[error("dynamics.contact_onset_force_n = {onset_n} N must lie in (0, {max_n:e}) N, below the map's largest load")]
+    OnsetOutsideMap {
+        /// Onset force (N).
+        onset_n: f64,
+        /// Largest map load (N).
+        max_n: f64,
+    },
+    /// A light-load approach is not finite.
+    #[error("pair law at s = {s_m:e} m: approach h0 = {h0_m:e} m, dh0/dF = {c_m_per_n:e} m/N at F = {force_n:e} N is not finite and positive-sloped")]
+    BadApproach {
+        /// Position (m).
+        s_m: f64,
+        /// Force (N).
+        force_n: f64,
+        /// Approach (m).
+        h0_m: f64,
+        /// Compliance (m/N).
+        c_m_per_n: f64,
+    },
+}
+
 /// F(delta) of every tooth pair law, one law per (tooth, position node), in flat arrays.
-/// Law `l` has the nodes `delta[l * stride ..][..stride]`: node 0 is F = 0, node j >= 1 the
-/// load node j - 1 with delta_j = F_j / k_li + a(F_j) and slope k_e,j = 1/(1/k_li + da/dF),
-/// and a last entry +inf. Cell j (between nodes j and j + 1, `cells[l * (stride - 1) + j]`)
-/// holds [delta_j, delta_j+1, c0, c1, c2, c3]: the cubic Hermite interpolant with the exact
-/// slopes in power form of x = delta - delta_j, so an evaluation is one record, two Horner
-/// polynomials and no division. Cell 0 is the exactly linear ramp below the smallest load,
-/// the last cell the linear continuation past the largest.
+/// Law `l` has the nodes `delta[l * stride ..][..stride]`: node 0 is the onset (F = 0), node
+/// j >= 1 the load node j - 1 with delta_j = D + F_j / k_li + h0(F_j) and slope
+/// k_e,j = 1/(1/k_li + dh0/dF), and a last entry +inf. Cell j (between nodes j and j + 1,
+/// `cells[l * (stride - 1) + j]`) holds [delta_j, delta_j+1, c0, c1, c2, c3]: the cubic
+/// Hermite interpolant with the exact slopes in power form of x = delta - delta_j, so an
+/// evaluation is one record, two Horner polynomials and no division. Cell 0 is the exactly
+/// linear ramp below the onset force, the last cell the linear continuation past the largest
+/// load; below node 0 the force is zero.
 #[derive(Debug, Clone)]
 struct InverseLaws {
     stride: usize,
@@ -226,13 +336,13 @@ struct InverseLaws {
 }
 
 impl InverseLaws {
-    /// Append the law with nodes (delta, force, k_e), delta[0] = force[0] = 0.
+    /// Append the law with nodes (delta, force, k_e), force[0] = 0 at the onset delta[0].
     fn push(&mut self, delta: &[f64], force: &[f64], k_e: &[f64]) {
         let n = delta.len();
         debug_assert!(n + 1 == self.stride && force.len() == n && k_e.len() == n);
         self.delta.extend_from_slice(delta);
         self.delta.push(f64::INFINITY);
-        self.cells.push([0.0, delta[1], 0.0, k_e[0], 0.0, 0.0]);
+        self.cells.push([delta[0], delta[1], 0.0, k_e[0], 0.0, 0.0]);
         for j in 1..n - 1 {
             let h = delta[j + 1] - delta[j];
             let (a, b) = (force[j], force[j + 1]);
@@ -269,6 +379,10 @@ impl InverseLaws {
             h0 - 1
         } else {
             let d = &self.delta[l * self.stride..(l + 1) * self.stride];
+            if delta_m < d[0] {
+                // below the onset: no load
+                return ((0.0, 0.0, 0.0), 0);
+            }
             let j = d.partition_point(|&x| x <= delta_m).max(1) - 1;
             j.min(nc - 1)
         };
@@ -294,12 +408,6 @@ impl InverseLaws {
         hint.set(j as u32);
         let (b, _) = self.eval_from(l + 1, delta_m, j);
         [a, b]
-    }
-
-    /// The ramp slope k_e,0 of law `l`.
-    #[inline(always)]
-    fn ramp_slope(&self, l: usize) -> f64 {
-        self.cells[l * (self.stride - 1)][3]
     }
 }
 
@@ -362,42 +470,107 @@ impl MapLaw {
         self
     }
 
-    /// Law over `lookup` with the structural `table`.
+    /// Law over `lookup` with the structural `table`, continued below the map's lightest load
+    /// by `light` (see [`MapLaw`]).
     pub fn new(
         lookup: crate::maps::MapLookup,
         table: StiffnessTable,
         coulomb_mu: Option<f64>,
-    ) -> Self {
+        light: &LightLoad,
+    ) -> Result<Self, LawError> {
         use crate::maps::lookup::{H0, H_C};
+        let (f_min, f_max) = lookup.load_range_n();
+        let f_on = light.onset_force_n;
+        if !(f_on > 0.0 && f_on < f_max) {
+            return Err(LawError::OnsetOutsideMap {
+                onset_n: f_on,
+                max_n: f_max,
+            });
+        }
         let nl = lookup.load_nodes();
         let np = lookup.positions_m().len();
-        let mut inverse = InverseLaws {
-            stride: nl + 2,
-            delta: Vec::with_capacity(2 * np * (nl + 2)),
-            cells: Vec::with_capacity(2 * np * (nl + 1)),
-            hint: Vec::with_capacity(2 * np),
-        };
-        let h_c_max: Vec<f64> = (0..np).map(|k| lookup.node(k, 0, H_C).1).collect();
+        // the law's load nodes: F_on, geometric nodes (ratio <= 1.1) up to F_min where the
+        // onset lies below the map, then the map's nodes above F_on
+        let mut loads = vec![f_on];
+        if f_on < f_min {
+            let n = ((f_min / f_on).ln() / 1.1f64.ln()).ceil() as usize;
+            loads.extend((1..n).map(|i| f_on * (f_min / f_on).powf(i as f64 / n as f64)));
+        }
+        let first_map = (0..nl).find(|&j| lookup.node(0, j, H0).0 > f_on * (1.0 + 1e-12));
+        let first_map = first_map.unwrap_or(nl);
+        loads.extend((first_map..nl).map(|j| lookup.node(0, j, H0).0));
+        let nn = loads.len();
+        let n_pre = nn - (nl - first_map);
+        // per law: gap closures g(F) (m) and slopes k_e (N/m) at the nodes
+        let mut gaps = Vec::with_capacity(2 * np);
         for c in 0..2 {
             for (k, &s) in lookup.positions_m().iter().enumerate() {
-                let (f_min, h0_min, _) = lookup.node(k, 0, H0);
-                // ramp compliance below the smallest load: the stiffest tabulated one
-                let c_ramp = lookup.node(k, nl - 1, H0).2;
                 let k_li = table.k_li_n_per_m(s, c == 1);
-                let mut delta = vec![0.0];
-                let mut force = vec![0.0];
-                let mut k_e = vec![1.0 / (1.0 / k_li + c_ramp)];
-                for j in 0..nl {
-                    let (f, h0, dh0) = lookup.node(k, j, H0);
-                    delta.push(f / k_li + h0 - h0_min + f_min * c_ramp);
-                    force.push(f);
-                    k_e.push(1.0 / (1.0 / k_li + dh0));
+                let (_, h0_min, _) = lookup.node(k, 0, H0);
+                let hc_min = lookup.node(k, 0, H_C).1;
+                let (e_min, _) = light.dry(f_min, s);
+                let (film_min, _) = light.film(f_min, s);
+                let mut g = Vec::with_capacity(nn + 1);
+                let mut ke = Vec::with_capacity(nn + 1);
+                for (i, &f) in loads.iter().enumerate() {
+                    let (h0, dh0) = if i >= n_pre {
+                        // a map node
+                        let j = first_map + i - n_pre;
+                        let (_, h0, dh0) = lookup.node(k, j, H0);
+                        (h0, dh0)
+                    } else if f >= f_min {
+                        let c = lookup.sample(f, s).map_err(|_| LawError::OnsetOutsideMap {
+                            onset_n: f,
+                            max_n: f_max,
+                        })?;
+                        (c.h0_m, c.compliance_m_per_n)
+                    } else if lookup.lubricated {
+                        // film by the Moes ratio, elastic part by the dry closed form
+                        let (e, de) = light.dry(f, s);
+                        let (h, dh) = light.film(f, s);
+                        let scale = hc_min / film_min;
+                        (
+                            h0_min + (e - e_min) - scale * (h - film_min),
+                            de - scale * dh,
+                        )
+                    } else {
+                        let (e, de) = light.dry(f, s);
+                        (h0_min * e / e_min, h0_min * de / e_min)
+                    };
+                    if !(h0.is_finite() && dh0.is_finite() && dh0 > 0.0) {
+                        return Err(LawError::BadApproach {
+                            s_m: s,
+                            force_n: f,
+                            h0_m: h0,
+                            c_m_per_n: dh0,
+                        });
+                    }
+                    g.push(f / k_li + h0);
+                    ke.push(1.0 / (1.0 / k_li + dh0));
                 }
-                inverse.push(&delta, &force, &k_e);
+                gaps.push((g, ke));
             }
         }
-        Self {
-            f_max: lookup.load_range_n().1,
+        // the onset of each law: the ramp with slope k_e(F_on) ending at (g(F_on), F_on)
+        let onset_gap: Vec<f64> = gaps.iter().map(|(g, ke)| g[0] - f_on / ke[0]).collect();
+        let datum = onset_gap.iter().fold(0.0f64, |m, &g0| m.max(-g0));
+        let mut inverse = InverseLaws {
+            stride: nn + 2,
+            delta: Vec::with_capacity(2 * np * (nn + 2)),
+            cells: Vec::with_capacity(2 * np * (nn + 1)),
+            hint: Vec::with_capacity(2 * np),
+        };
+        let mut force = vec![0.0];
+        force.extend_from_slice(&loads);
+        for ((g, ke), &g0) in gaps.iter().zip(onset_gap.iter()) {
+            let mut delta = vec![datum + g0];
+            delta.extend(g.iter().map(|x| datum + x));
+            let mut k_e = vec![ke[0]];
+            k_e.extend_from_slice(ke);
+            inverse.push(&delta, &force, &k_e);
+        }
+        Ok(Self {
+            f_max,
             clamps: lookup.clamps(),
             lookup,
             table,
@@ -405,12 +578,41 @@ impl MapLaw {
             film: SurrogateFilm::QuasiStatic,
             arms: Vec::new(),
             inverse,
-            h_c_max,
-        }
+            np,
+            datum_m: datum,
+            onset_m: onset_gap.iter().map(|g0| datum + g0).collect(),
+        })
+    }
+
+    /// eq. 2's h_c^max of the pair at `s_m` (m): the film gap -g_0 at which it starts to
+    /// carry load (linear in position between the nodes).
+    pub fn film_onset_gap_m(&self, s_m: f64, cracked: bool) -> f64 {
+        let (k, w) = self.lookup.position_cell(s_m);
+        let l = cracked as usize * self.np + k;
+        let (a, b) = (self.onset_m[l], self.onset_m[l + 1]);
+        self.datum_m - (a + w * (b - a))
     }
 }
 
 impl PairLaw for MapLaw {
+    fn gap_datum_m(&self) -> f64 {
+        self.datum_m
+    }
+
+    #[inline]
+    fn onset_m(&self, s_m: f64, cracked: bool) -> (f64, f64) {
+        let (k, w) = self.lookup.position_cell(s_m);
+        let l = cracked as usize * self.np + k;
+        let (a, b) = (self.onset_m[l], self.onset_m[l + 1]);
+        if w <= 0.0 {
+            (a, a)
+        } else if w >= 1.0 {
+            (b, b)
+        } else {
+            (a.min(b), a.max(b))
+        }
+    }
+
     #[inline]
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
         self.force_curvature(s_m, cracked, delta_m)
@@ -427,11 +629,10 @@ impl PairLaw for MapLaw {
         delta_m: f64,
     ) -> Result<(f64, f64, f64), String> {
         let (k, w) = self.lookup.position_cell(s_m);
-        let l = cracked as usize * self.h_c_max.len() + k;
+        let l = cracked as usize * self.np + k;
         let inv = &self.inverse;
-        if delta_m <= 0.0 {
-            let (k0, k1) = (inv.ramp_slope(l), inv.ramp_slope(l + 1));
-            return Ok((0.0, k0 + w * (k1 - k0), 0.0));
+        if delta_m <= self.onset_m[l].min(self.onset_m[l + 1]) {
+            return Ok((0.0, 0.0, 0.0));
         }
         let [(f0, d0, e0), (f1, d1, e1)] = inv.eval_pair(l, delta_m);
         let f = f0 + w * (f1 - f0);
@@ -450,18 +651,14 @@ impl PairLaw for MapLaw {
         if !self.lookup.lubricated {
             return Ok(Surface::dry(self.coulomb_mu.unwrap_or(0.0)));
         }
-        // eq. 2's h_c^max, "the upper limit of the central film generating contact force": the
-        // central film at the lightest tabulated load, where the pair starts to carry load.
-        // With the approach datum a(0) = 0 above, contact force begins at eps_d = b - h_c^max.
-        let (k, w) = self.lookup.position_cell(s_m);
-        let h_max = self.h_c_max[k] + w * (self.h_c_max[k + 1] - self.h_c_max[k]);
+        // below the map's lightest load film and friction hold their edge values (outputs
+        // only: the force law carries its own light-load film, see `MapLaw`)
         let [(mu, _), (h_c, _)] = self.lookup.some(force_n, s_m, [MU, H_C]);
         Ok(Surface {
             // the map holds the signed coefficient; friction magnitude |mu| (eq. 18), or
             // the configured Coulomb one
             mu: self.coulomb_mu.unwrap_or(mu.abs()),
             h_c_m: h_c,
-            h_c_max_m: h_max,
         })
     }
 
@@ -487,7 +684,7 @@ impl PairLaw for MapLaw {
         let (k, w) = self.lookup.position_cell(s_m);
         let (j, t) = self.lookup.load_fraction(force_n);
         let nl = self.lookup.load_nodes();
-        let l = (cracked as usize * self.h_c_max.len() + k) * nl + j;
+        let l = (cracked as usize * self.np + k) * nl + j;
         let a = &self.arms;
         let mix = |i: usize| {
             let at = |n: usize| a[n][i] + t * (a[n + 1][i] - a[n][i]);

@@ -8,11 +8,33 @@ use super::model::{MeshEvaluation, MeshLaw};
 use crate::geometry::GearPair;
 
 /// Force-deflection law, friction and film of one tooth pair.
+///
+/// Deflection datum (eqs. 2 and 12 per pair). The mesh measures its deflection from
+/// b - D, delta = eps_d - (b - D) on the drive flank, with one constant D of the law,
+/// [`PairLaw::gap_datum_m`]. A pair's rigid gap closure is g = eps_d - b = delta - D, and
+/// the pair obeys its own deformation coordination g = F/k_li + h0(F) (eq. 12 with the
+/// absolute rigid-body approach h0 of eq. 15, negative while a film separates the flanks), so
+/// two pairs in double contact with different films carry different loads at one eps_d, and
+/// no pair's law depends on another's. Each pair starts to carry load at its own onset
+/// deflection ([`PairLaw::onset_m`]), eq. 2's eps_d = b - h_c^max per pair.
 pub trait PairLaw {
     /// Elastic normal force (N) and its slope dF/d delta (N/m) of the pair at mesh position
     /// `s_m` carrying the mesh deflection `delta_m >= 0`; `cracked` selects the cracked tooth.
-    /// The slope is the pair's equivalent stiffness k_e of eq. 10.
+    /// The slope is the pair's equivalent stiffness k_e of eq. 10. Zero force and slope below
+    /// the pair's onset.
     fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String>;
+    /// eq. 2's film allowance D (m): the mesh deflection is measured from b - D. A constant of
+    /// the law, at least the largest film gap at which any pair starts to carry load; 0 for a
+    /// dry law.
+    fn gap_datum_m(&self) -> f64 {
+        0.0
+    }
+    /// The mesh deflections (m) between which the pair at `s_m` starts to carry load: zero
+    /// force up to the first, positive force above the second (they differ where a law blends
+    /// two position nodes with different onsets). (0, 0) for a law loaded from delta = 0.
+    fn onset_m(&self, _s_m: f64, _cracked: bool) -> (f64, f64) {
+        (0.0, 0.0)
+    }
     /// [`PairLaw::force`] with the curvature d2F/d delta2 (N/m^2) as a third value, for the
     /// integrator's estimate of its linearisation error; infinite (the default) where the
     /// law cannot tell, which makes the integrator evaluate every Newton iterate.
@@ -25,8 +47,7 @@ pub trait PairLaw {
         self.force(s_m, cracked, delta_m)
             .map(|(f, k)| (f, k, f64::INFINITY))
     }
-    /// Friction coefficient, central film thickness and the film's upper limit h_c^max of
-    /// eq. 2 (m; zeros when dry) at `force_n`. The mesh evaluates them once per time step,
+    /// Friction coefficient and central film thickness (m; zero when dry) at `force_n`. The mesh evaluates them once per time step,
     /// at the tooth force of the step's first Newton iterate (the Newmark predictor with the
     /// last acceleration, an O(dt^3) estimate of the new force), so the remaining iterations
     /// need only [`PairLaw::force`].
@@ -50,18 +71,12 @@ pub struct Surface {
     pub mu: f64,
     /// Central film thickness (m).
     pub h_c_m: f64,
-    /// Upper limit h_c^max of the central film in eq. 2 (m).
-    pub h_c_max_m: f64,
 }
 
 impl Surface {
     /// Dry contact with Coulomb friction `mu`.
     pub fn dry(mu: f64) -> Self {
-        Surface {
-            mu,
-            h_c_m: 0.0,
-            h_c_max_m: 0.0,
-        }
+        Surface { mu, h_c_m: 0.0 }
     }
 }
 
@@ -156,18 +171,18 @@ struct Slot {
     arm_line: (f64, f64),
     /// friction coefficient at the step's first iterate (see `PairLaw::surface`)
     mu: f64,
-    /// central film and eq. 2's h_c^max at the step's first iterate (m)
+    /// central film at the step's first iterate (m)
     h_c: f64,
-    h_up: f64,
+    /// the pair law's onset deflections (m, [`PairLaw::onset_m`])
+    onset: (f64, f64),
 }
 
 /// What a [`GearMesh`] carries between steps (see [`GearMesh::memory`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshMemory {
-    film_upper_m: f64,
-    film_upper_pending_m: f64,
     last_force: [(u32, f64); 2],
     last_arm: [(u32, f64); 2],
+    last_arm_delta: [(u32, f64); 2],
     last_delta_m: f64,
     t_prepared_s: f64,
 }
@@ -187,7 +202,8 @@ pub struct GearMesh<P> {
     pub backlash_m: f64,
     /// Mesh damping coefficient c_m (N s/m), acting only while the teeth are in contact.
     pub mesh_damping_n_s_per_m: f64,
-    /// Deflection over which the mesh damping ramps in from zero at first contact (m).
+    /// Deflection beyond the first pair's onset over which the mesh damping ramps in from zero
+    /// at first contact (m).
     /// A damper that switches on at full strength at contact makes the mesh force jump
     /// with the approach speed, so the step equation can have no root; ramping it in over a
     /// small deflection (Hunt-Crossley-like) keeps the force continuous. Default 0.1 um,
@@ -195,21 +211,20 @@ pub struct GearMesh<P> {
     pub damping_ramp_m: f64,
     /// Index of the cracked pinion tooth (None: healthy).
     pub cracked_tooth: Option<u32>,
+    /// The law's film allowance D of eq. 2 (m, [`PairLaw::gap_datum_m`]).
+    gap_datum_m: f64,
     slots: [Option<Slot>; 2],
-    /// Film upper limit h_c^max from the previous step (m): eq. 2's backlash reduction is
-    /// lagged by one step so the step equation stays a function of eps_d alone.
-    film_upper_m: f64,
-    /// Film upper limit of the latest evaluation, applied at the next `prepare`.
-    film_upper_pending_m: f64,
     /// (pinion tooth, |tooth force| (N)) of the latest evaluation per slot: the pair law's
     /// force-dependent damping is evaluated at the previous step's force (lagged one step).
     last_force: [(u32, f64); 2],
-    /// (pinion tooth, film arm force (N)) of the latest evaluation per slot, and the mesh
-    /// deflection |delta| (m) it had (NaN before the first): where the next step's arm update
-    /// starts. A pair entering contact starts from no arm force at the previous deflection
-    /// (all pairs share the mesh deflection, eq. 12), so its film resists the deflection's
-    /// change, not the deflection it enters at.
+    /// (pinion tooth, film arm force (N)) of the latest evaluation per slot, and (pinion
+    /// tooth, deflection (m)) where that arm force was reached: where the next step's arm
+    /// update starts. A pair that carries no load has no arm force and waits at its onset.
+    /// A pair entering the mesh starts from no arm force at the previous mesh deflection
+    /// `last_delta_m` (NaN before the first) or its onset, whichever is larger, so its film
+    /// resists the deflection's change, not the deflection it enters at.
     last_arm: [(u32, f64); 2],
+    last_arm_delta: [(u32, f64); 2],
     last_delta_m: f64,
     /// Time of the latest `prepare` (s; NaN before the first).
     t_prepared_s: f64,
@@ -234,6 +249,8 @@ struct Local {
     /// damping coefficient (N s/m) and force (N) of the mesh
     c: f64,
     f_damp: f64,
+    /// the first pair's onset deflection (m)
+    first_onset_m: f64,
     /// per slot: d2F/d|delta|2 (N/m^2), d share / d eps (1/m), tooth force partials
     /// d/d eps (N/m) and d/d eps_dot (N s/m)
     curvature: [f64; 2],
@@ -254,18 +271,18 @@ impl<P: PairLaw> GearMesh<P> {
     ) -> Self {
         Self {
             pair,
-            law,
             omega_pinion_rad_s,
             theta0_rad: 0.0,
             backlash_m,
             mesh_damping_n_s_per_m,
             damping_ramp_m: 1e-7,
             cracked_tooth,
+            gap_datum_m: law.gap_datum_m(),
+            law,
             slots: [None, None],
-            film_upper_m: 0.0,
-            film_upper_pending_m: 0.0,
             last_force: [(u32::MAX, 0.0); 2],
             last_arm: [(u32::MAX, 0.0); 2],
+            last_arm_delta: [(u32::MAX, 0.0); 2],
             last_delta_m: f64::NAN,
             t_prepared_s: f64::NAN,
             friction_pending: true,
@@ -273,9 +290,9 @@ impl<P: PairLaw> GearMesh<P> {
         }
     }
 
-    /// Effective backlash b - h_c^max (m) of eq. 2.
+    /// The backlash b - D (m) from which eq. 2's deflection is measured ([`PairLaw`]).
     pub fn effective_backlash_m(&self) -> f64 {
-        (self.backlash_m - self.film_upper_m).max(0.0)
+        (self.backlash_m - self.gap_datum_m).max(0.0)
     }
 
     /// Eq. 2: the mesh deflection for a given DTE.
@@ -296,16 +313,14 @@ impl<P: PairLaw> GearMesh<P> {
         self.slots.map(|s| s.map(|s| (s.tooth, s.s_m, s.cracked)))
     }
 
-    /// The state the mesh carries from one step to the next (lagged film limit, last pair
-    /// forces). A driver that repeats a step (the coupled check mode iterates each step until
+    /// The state the mesh carries from one step to the next (last pair forces, film arms). A driver that repeats a step (the coupled check mode iterates each step until
     /// the film and the dynamics agree) takes it before the step and restores it before
     /// every repetition, so each pass starts from the same previous step.
     pub fn memory(&self) -> MeshMemory {
         MeshMemory {
-            film_upper_m: self.film_upper_m,
-            film_upper_pending_m: self.film_upper_pending_m,
             last_force: self.last_force,
             last_arm: self.last_arm,
+            last_arm_delta: self.last_arm_delta,
             last_delta_m: self.last_delta_m,
             t_prepared_s: self.t_prepared_s,
         }
@@ -313,10 +328,9 @@ impl<P: PairLaw> GearMesh<P> {
 
     /// Restore a state taken by [`GearMesh::memory`].
     pub fn restore(&mut self, m: MeshMemory) {
-        self.film_upper_m = m.film_upper_m;
-        self.film_upper_pending_m = m.film_upper_pending_m;
         self.last_force = m.last_force;
         self.last_arm = m.last_arm;
+        self.last_arm_delta = m.last_arm_delta;
         self.last_delta_m = m.last_delta_m;
         self.t_prepared_s = m.t_prepared_s;
     }
@@ -348,8 +362,6 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
     fn prepare(&mut self, t_s: f64) -> Result<(), String> {
         let theta = self.theta0_rad + self.omega_pinion_rad_s * t_s;
         let pairs = self.pair.pairs_in_contact(theta);
-        // eq. 2's film reduction of the backlash, from the previous step's converged state
-        self.film_upper_m = self.film_upper_pending_m;
         // the film arms start from the previous step's end; a first call (or a restart at an
         // earlier time, a new run on the same mesh) starts them relaxed
         let first = self.t_prepared_s.is_nan() || t_s < self.t_prepared_s;
@@ -364,16 +376,18 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                     let kin = self.pair.kinematics(p.s_m, self.omega_pinion_rad_s);
                     let cracked = self.cracked_tooth == Some(p.pinion_tooth);
                     let last = of_tooth(&self.last_force, p.pinion_tooth);
+                    let onset = self.law.onset_m(p.s_m, cracked);
                     // a pair entering contact brings an unloaded film
                     let arm = self.law.film_arm(p.s_m, cracked, last)?;
                     let arm_line = if first || arm.stiffness_n_per_m <= 0.0 {
                         (0.0, 0.0)
                     } else {
-                        arm.step_line(
-                            arm_dt_s,
-                            of_tooth(&self.last_arm, p.pinion_tooth),
-                            self.last_delta_m,
-                        )
+                        let from = self
+                            .last_arm_delta
+                            .iter()
+                            .find(|(t, _)| *t == p.pinion_tooth)
+                            .map_or(self.last_delta_m.max(onset.0), |x| x.1);
+                        arm.step_line(arm_dt_s, of_tooth(&self.last_arm, p.pinion_tooth), from)
                     };
                     Some(Slot {
                         s_m: p.s_m,
@@ -392,7 +406,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                         arm_line,
                         mu: 0.0,
                         h_c: 0.0,
-                        h_up: 0.0,
+                        onset,
                     })
                 }
             };
@@ -415,39 +429,57 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         }
         self.local.valid = false;
         let delta = self.deflection_m(eps_m);
-        if delta == 0.0 {
-            // teeth apart: no force, the films unload; the last film estimate is kept for
-            // the re-contact
-            self.last_arm = [(u32::MAX, 0.0); 2];
-            self.last_delta_m = 0.0;
-            return Ok(ev);
-        }
         let sign = delta.signum();
         let delta_abs = delta.abs();
+        // the first pair's onset: below it no pair carries load
+        let first_onset = self
+            .slots
+            .iter()
+            .flatten()
+            .map(|s| s.onset.0)
+            .fold(f64::INFINITY, f64::min);
+        let depth = delta_abs - first_onset;
+        if delta == 0.0 || depth <= 0.0 {
+            // teeth apart: no force, the films unload and wait at their onsets
+            for (j, slot) in self.slots.iter().enumerate() {
+                self.last_arm[j] = (u32::MAX, 0.0);
+                self.last_arm_delta[j] = slot.map_or((u32::MAX, 0.0), |s| (s.tooth, s.onset.0));
+            }
+            self.last_delta_m = delta_abs;
+            return Ok(ev);
+        }
         let mut forces = self.pair_forces(delta_abs)?;
-        // film arms (standard-linear-solid pairs) add to the steady springs; they are linear
-        // in delta, so the curvature stays the steady springs'
+        // film arms (standard-linear-solid pairs) add to the steady springs of the pairs that
+        // carry load; they are linear in delta, so the curvature stays the steady springs'
         let l = &mut self.local;
         for j in 0..2 {
             let Some(sl) = &self.slots[j] else {
                 self.last_arm[j] = (u32::MAX, 0.0);
+                self.last_arm_delta[j] = (u32::MAX, 0.0);
                 continue;
             };
+            if forces[j].0 <= 0.0 {
+                self.last_arm[j] = (sl.tooth, 0.0);
+                self.last_arm_delta[j] = (sl.tooth, sl.onset.0.max(delta_abs));
+                continue;
+            }
             let (f0, k) = sl.arm_line;
             let fa = f0 + k * delta_abs;
             forces[j].0 += fa;
             forces[j].1 += k;
             self.last_arm[j] = (sl.tooth, fa);
+            self.last_arm_delta[j] = (sl.tooth, delta_abs);
         }
         self.last_delta_m = delta_abs;
         let k_total = forces[0].1 + forces[1].1;
         let f_el = forces[0].0 + forces[1].0;
         let curvature_sum = forces[0].2 + forces[1].2;
         let curved = curvature_sum.is_finite();
-        // damping ramped in over damping_ramp_m (continuity at first contact)
-        let in_ramp = delta_abs < self.damping_ramp_m;
+        // damping ramped in over damping_ramp_m beyond the first onset (continuity at first
+        // contact)
+        let in_ramp = depth < self.damping_ramp_m;
         let (ramp, d_ramp_d_eps) = if in_ramp {
-            (delta_abs / self.damping_ramp_m, sign / self.damping_ramp_m)
+            (depth / self.damping_ramp_m, sign / self.damping_ramp_m)
         } else {
             (1.0, 0.0)
         };
@@ -471,7 +503,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         ev.d_force_d_epsdot = c;
         (l.sign, l.delta_abs_m, l.curvature_sum) = (sign, delta_abs, curvature_sum);
         (l.k_total, l.c, l.f_damp) = (k_total, c, f_damp);
-        let mut film_upper: f64 = 0.0;
+        l.first_onset_m = first_onset;
         for j in 0..2 {
             let Some(sl) = &mut self.slots[j] else {
                 continue;
@@ -490,12 +522,11 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             self.last_force[j] = (sl.tooth, f_pair.abs());
             if self.friction_pending {
                 let sf = self.law.surface(sl.s_m, sl.cracked, f_pair.abs())?;
-                (sl.mu, sl.h_c, sl.h_up) = (sf.mu, sf.h_c_m, sf.h_c_max_m);
+                (sl.mu, sl.h_c) = (sf.mu, sf.h_c_m);
             }
             let mu = sl.mu;
             ev.mu[j] = mu;
             ev.h_c_m[j] = sl.h_c;
-            film_upper = film_upper.max(sl.h_up);
             // F_x = mu |F| sign(u_s); d f_pair / d eps = kj (+ ramp and share terms)
             let fs = f_pair.signum();
             ev.friction_n[j] = mu * f_pair.abs() * sl.slide_sign;
@@ -509,7 +540,6 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         }
         l.valid = curved && !in_ramp;
         self.friction_pending = false;
-        self.film_upper_pending_m = film_upper;
         Ok(ev)
     }
 
@@ -528,11 +558,23 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         if !l.valid {
             return false;
         }
-        // the step must stay on this smooth branch: in contact, outside the damping ramp,
-        // the mesh and every tooth force keeping their sign with margin
+        // the step must stay on this smooth branch: in contact, outside the damping ramp, no
+        // pair crossing its onset, the mesh and every tooth force keeping their sign with
+        // margin
         let delta_abs = l.delta_abs_m + l.sign * d_eps;
         let d_force = ev.d_force_d_eps * d_eps + ev.d_force_d_epsdot * d_epsdot;
-        if delta_abs < self.damping_ramp_m || d_force.abs() > 0.5 * ev.mesh_force_n.abs() {
+        if delta_abs - l.first_onset_m < self.damping_ramp_m
+            || d_force.abs() > 0.5 * ev.mesh_force_n.abs()
+        {
+            return false;
+        }
+        let (lo, hi) = (l.delta_abs_m.min(delta_abs), l.delta_abs_m.max(delta_abs));
+        if self
+            .slots
+            .iter()
+            .flatten()
+            .any(|s| lo <= s.onset.1 && hi >= s.onset.0)
+        {
             return false;
         }
         let (e2, ed) = (d_eps * d_eps, (d_eps * d_epsdot).abs());
@@ -562,9 +604,14 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             ev.friction_n[j] +=
                 ev.d_friction_d_eps[j] * d_eps + ev.d_friction_d_epsdot[j] * d_epsdot;
             self.last_force[j] = (sl.tooth, ev.tooth_force_n[j].abs());
+            if l.delta_abs_m <= sl.onset.0 {
+                // a pair below its onset stays there (checked above)
+                continue;
+            }
             // the arm is the line f0 + k |delta| (evaluated as in `evaluate`, then moved)
             let (f0, k) = sl.arm_line;
             self.last_arm[j] = (sl.tooth, f0 + k * l.delta_abs_m + k * l.sign * d_eps);
+            self.last_arm_delta[j] = (sl.tooth, delta_abs);
         }
         self.last_delta_m = delta_abs;
         self.local.valid = false;

@@ -77,6 +77,9 @@ pub struct StepOutput {
     pub eps_d: f64,
     /// Mesh evaluation at the converged eps_d (forces, friction, film).
     pub mesh: MeshEvaluation,
+    /// The mesh's generalized force on the 6 DOFs that the step applied (N m, N): normal
+    /// force and friction (eqs. 1a-1f), as used to recover the new state.
+    pub generalized_force: [f64; NDOF],
     /// Newton iterations used.
     pub iterations: usize,
 }
@@ -305,6 +308,7 @@ impl Newmark {
         Ok(StepOutput {
             eps_d: dot(a, &state.q),
             mesh: ev,
+            generalized_force: f,
             iterations,
         })
     }

@@ -6,7 +6,7 @@ use super::data::{IndicatorRow, SimRecord};
 use super::{Figure, LineChart, Marker, PlotError, Series, SeriesStyle};
 use crate::analysis::spectrum::amplitude_spectrum;
 use crate::config::Config;
-use crate::dynamics::laws::{MapLaw, StiffnessTable};
+use crate::dynamics::laws::{LightLoad, MapLaw, StiffnessTable};
 use crate::geometry::{rpm_to_rad_s, GearPair};
 use crate::maps::{ContactMap, MapLookup};
 use crate::stiffness::mesh::MeshStiffness;
@@ -402,7 +402,9 @@ pub fn film_curves_from_map(
             MapLookup::new(map, speed, true, cfg.maps.clamp)?,
             table,
             None,
-        );
+            &LightLoad::from_config(cfg, &pair),
+        )
+        .map_err(|e| PlotError::Data(e.to_string()))?;
         let f_min = law.lookup.load_range_n().0;
         let mut curve = FilmCurve {
             crack: c,
