@@ -144,7 +144,8 @@ fn simulate_checks(map: &Path, dir: &Path) {
         std::fs::read_to_string(&csv).unwrap().lines().count(),
         steps + 1
     );
-    // DDC on the same map: the film lowers the mean DTE (paper section 4, figure 6)
+    // DDC on the same map: eq. 2 sign check, the film lowers the mean DTE (paper section 4,
+    // figure 6's downward shift; a check of eq. 2's sign, not of a finding)
     let ddc = ok_json(&[
         "simulate", "--config", TINY, "--maps", m, "--json", "--model", "ddc",
     ]);

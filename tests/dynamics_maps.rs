@@ -19,7 +19,7 @@ fn run(map: &ContactMap, model: ContactModel, crack: f64) -> Summary {
 }
 
 #[test]
-fn indicators_grow_with_crack_and_film_lowers_the_dte() {
+fn indicators_grow_with_crack_and_eq2_sign_check_film_lowers_the_mean_dte() {
     let map = ContactMap::build_in_memory(&tiny(), None).unwrap();
     for model in [ContactModel::Tdc, ContactModel::Ddc] {
         let s: Vec<Summary> = [0.0, 0.35, 0.7]
@@ -46,13 +46,17 @@ fn indicators_grow_with_crack_and_film_lowers_the_dte() {
         run(&map, ContactModel::Tdc, 0.7),
         run(&map, ContactModel::Ddc, 0.7),
     );
-    // the film reduces the backlash (eq. 2): the mean DTE drops (paper figure 6)
-    assert!(tdc.dte.mean < ddc.dte.mean, "{tdc:?} vs {ddc:?}");
+    // eq. 2 sign check (not a finding of the paper): the film between the flanks lowers the
+    // gap closure at a load, so the mean DTE drops (paper figure 6's downward shift)
+    assert!(
+        tdc.dte.mean < ddc.dte.mean,
+        "eq. 2 sign: {tdc:?} vs {ddc:?}"
+    );
     // The paper's lower TDC vibration comes with the squeeze film's damping. The quasi-static
     // squeeze damper reproduces it; the relaxing film (the default, which matches the coupled
     // transient EHL run: tests/film_relaxation.rs, `tribogear check`) damps less above ~1 kHz,
-    // so its DTE RMS lies above the quasi-static one's (and, with this config's assumed mesh
-    // damping, above DDC's: the paper's RMS ordering is not a robust consequence of the film).
+    // so its DTE RMS lies above the quasi-static one's (whether it lies below DDC's depends on
+    // the assumed parameters: `tribogear sensitivity`).
     let mut qs = tiny();
     qs.dynamics.film_dynamics = tribogear::config::FilmDynamics::QuasiStatic;
     qs.simulation.model = ContactModel::Tdc;
