@@ -24,5 +24,6 @@ pub mod maps;
 pub mod plot;
 pub mod provenance;
 pub mod stiffness;
+pub mod study;
 
 pub use error::{Error, Result};
