@@ -72,10 +72,42 @@ pub struct Modes {
     pub modes: Vec<Mode>,
 }
 
+/// Mesh-energy share from which a mode counts as a resonance of the mesh excitation in the
+/// resonance margins (issue 12: "modes that carry at least 10 % of the mesh energy"); the
+/// bearing-dominated modes below it barely respond to the mesh force.
+pub const RESONANCE_MIN_MESH_ENERGY: f64 = 0.1;
+
+/// Mesh-energy share from which `spectrum`, `plot spectrum --modes` and `reproduce` mark a
+/// mode next to spectral peaks (1 %: weakly coupled modes can still show under the crack's
+/// broadband excitation).
+pub const LABEL_MIN_MESH_ENERGY: f64 = 0.01;
+
+impl Mode {
+    /// Elastic and storing at least `min_fraction` of its strain energy in the mesh spring:
+    /// the one test by which the codebase selects mesh (DTE-visible) modes.
+    pub fn is_mesh_mode(&self, min_fraction: f64) -> bool {
+        !self.rigid_body && self.mesh_energy_fraction >= min_fraction
+    }
+}
+
 impl Modes {
     /// The elastic (non-rigid-body) modes.
     pub fn elastic(&self) -> impl Iterator<Item = &Mode> {
         self.modes.iter().filter(|m| !m.rigid_body)
+    }
+
+    /// The modes with [`Mode::is_mesh_mode`]`(min_fraction)`, ascending in frequency.
+    pub fn mesh_modes(&self, min_fraction: f64) -> impl Iterator<Item = &Mode> {
+        self.modes
+            .iter()
+            .filter(move |m| m.is_mesh_mode(min_fraction))
+    }
+
+    /// Frequencies (Hz) of [`Modes::mesh_modes`].
+    pub fn mesh_frequencies_hz(&self, min_fraction: f64) -> Vec<f64> {
+        self.mesh_modes(min_fraction)
+            .map(|m| m.frequency_hz)
+            .collect()
     }
 
     /// Modes whose frequency lies in `[lo_hz, hi_hz]`.
@@ -202,4 +234,208 @@ pub fn natural_modes_from_config(cfg: &Config) -> crate::Result<Modes> {
     let k_mean = mean_mesh_stiffness(cfg)?;
     let plant = crate::dynamics::laws::plant_from_config(cfg, &pair, k_mean);
     Ok(natural_modes(&plant, k_mean))
+}
+
+/// Mesh harmonics k f_m whose resonance margins are reported (k = 1..4: the paper discusses
+/// "the first four order mesh frequency", section 4).
+pub const MARGIN_HARMONICS: u32 = 4;
+
+/// Separation of one mesh harmonic from the nearest mesh mode.
+///
+/// `separation_rel = |k f_m - f_mode| / f_mode` is |r - 1| for the frequency ratio
+/// r = k f_m / f_mode, the variable of a mode's amplification
+/// 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2): it measures the distance in the mode's own
+/// bandwidth (half-power width ~ 2 zeta in r), the same whichever side the harmonic lies on
+/// to first order, and does not depend on the harmonic number.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResonanceMargin {
+    /// Harmonic number k.
+    pub harmonic: u32,
+    /// k f_m (Hz).
+    pub frequency_hz: f64,
+    /// Nearest (smallest `separation_rel`) mesh mode at the mean mesh stiffness (Hz); `None`
+    /// when no mode carries enough mesh energy.
+    pub nearest_mode_hz: Option<f64>,
+    /// |k f_m - f_mode| / f_mode of that mode.
+    pub separation_rel: Option<f64>,
+    /// The same mode at the smallest and at the largest k_m of the mesh period (Hz): the band
+    /// it sweeps between single and double contact.
+    pub nearest_mode_band_hz: Option<[f64; 2]>,
+    /// Separation of k f_m from that band relative to its nearer edge (0 inside the band).
+    pub band_separation_rel: Option<f64>,
+}
+
+/// One mesh mode over the stiffness range of the mesh period.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeBand {
+    /// Position in the ascending mode list (0-based, the same at every stiffness: each sorted
+    /// eigenvalue grows continuously with k_m, the mesh term being positive semi-definite).
+    pub index: usize,
+    /// At the mean k_m (Hz).
+    pub frequency_hz: f64,
+    /// At the smallest k_m of the period (Hz).
+    pub frequency_at_min_stiffness_hz: f64,
+    /// At the largest k_m of the period (Hz).
+    pub frequency_at_max_stiffness_hz: f64,
+    /// Mesh-energy share at the mean k_m.
+    pub mesh_energy_fraction: f64,
+}
+
+/// Resonance margins of the harmonics 1..=`harmonics` of `mesh_frequency_hz` against the modes
+/// of `modes` with [`Mode::is_mesh_mode`]`(min_fraction)`; `band` holds the same system's modes
+/// at the smallest and the largest mesh stiffness (matched by index).
+pub fn resonance_margins(
+    modes: &Modes,
+    band: [&Modes; 2],
+    mesh_frequency_hz: f64,
+    harmonics: u32,
+    min_fraction: f64,
+) -> Vec<ResonanceMargin> {
+    (1..=harmonics)
+        .map(|k| {
+            let f = k as f64 * mesh_frequency_hz;
+            let rel = |f_mode: f64| (f - f_mode).abs() / f_mode;
+            let nearest = modes
+                .modes
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| m.is_mesh_mode(min_fraction))
+                .min_by(|a, b| rel(a.1.frequency_hz).total_cmp(&rel(b.1.frequency_hz)));
+            let band_hz = nearest.map(|(i, _)| {
+                let (lo, hi) = (band[0].frequencies_hz[i], band[1].frequencies_hz[i]);
+                [lo.min(hi), lo.max(hi)]
+            });
+            ResonanceMargin {
+                harmonic: k,
+                frequency_hz: f,
+                nearest_mode_hz: nearest.map(|(_, m)| m.frequency_hz),
+                separation_rel: nearest.map(|(_, m)| rel(m.frequency_hz)),
+                nearest_mode_band_hz: band_hz,
+                band_separation_rel: band_hz.map(|[lo, hi]| {
+                    if f < lo {
+                        rel(lo)
+                    } else if f > hi {
+                        rel(hi)
+                    } else {
+                        0.0
+                    }
+                }),
+            }
+        })
+        .collect()
+}
+
+/// The linearised model at a contact model's mesh stiffness (eqs. 1a-1f about the static
+/// load, k_m from `dynamics::case::static_mesh_stiffness`), with the resonance margins of the
+/// mesh harmonics at the configured speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Linearisation {
+    /// Mean mesh stiffness used (N/m).
+    pub stiffness_n_per_m: f64,
+    /// Smallest k_m over the mesh period (N/m).
+    pub stiffness_min_n_per_m: f64,
+    /// Largest k_m over the mesh period (N/m).
+    pub stiffness_max_n_per_m: f64,
+    /// Mesh frequency f_m = Z_p n_p / 60 (Hz).
+    pub mesh_frequency_hz: f64,
+    /// Modes at the mean stiffness.
+    #[serde(flatten)]
+    pub modes: Modes,
+    /// Modes at the smallest and the largest stiffness of the period.
+    #[serde(skip)]
+    pub modes_at_stiffness_range: [Modes; 2],
+    /// The mesh modes ([`RESONANCE_MIN_MESH_ENERGY`]) over the stiffness range.
+    pub mesh_mode_bands: Vec<ModeBand>,
+    /// Margins of the harmonics 1..=[`MARGIN_HARMONICS`] ([`RESONANCE_MIN_MESH_ENERGY`]).
+    pub resonance_margin: Vec<ResonanceMargin>,
+}
+
+/// [`Linearisation`] of the plant of `cfg` (masses, inertias, bearings) with the mesh spring
+/// of `stiffness`; the contact model enters only through `stiffness`.
+pub fn linearisation(
+    cfg: &Config,
+    stiffness: &crate::dynamics::StaticMeshStiffness,
+) -> crate::Result<Linearisation> {
+    let pair = crate::geometry::GearPair::from_config(cfg)?;
+    let k = stiffness.mean_n_per_m;
+    let plant = crate::dynamics::laws::plant_from_config(cfg, &pair, k);
+    let modes = natural_modes(&plant, k);
+    let lo = natural_modes(&plant, stiffness.min_n_per_m);
+    let hi = natural_modes(&plant, stiffness.max_n_per_m);
+    let f_mesh = pair.pinion.teeth as f64 * cfg.operating.pinion_speed_rpm / 60.0;
+    let resonance_margin = resonance_margins(
+        &modes,
+        [&lo, &hi],
+        f_mesh,
+        MARGIN_HARMONICS,
+        RESONANCE_MIN_MESH_ENERGY,
+    );
+    let mesh_mode_bands = modes
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| m.is_mesh_mode(RESONANCE_MIN_MESH_ENERGY))
+        .map(|(i, m)| ModeBand {
+            index: i,
+            frequency_hz: m.frequency_hz,
+            frequency_at_min_stiffness_hz: lo.frequencies_hz[i],
+            frequency_at_max_stiffness_hz: hi.frequencies_hz[i],
+            mesh_energy_fraction: m.mesh_energy_fraction,
+        })
+        .collect();
+    Ok(Linearisation {
+        stiffness_n_per_m: k,
+        stiffness_min_n_per_m: stiffness.min_n_per_m,
+        stiffness_max_n_per_m: stiffness.max_n_per_m,
+        mesh_frequency_hz: f_mesh,
+        modes,
+        modes_at_stiffness_range: [lo, hi],
+        mesh_mode_bands,
+        resonance_margin,
+    })
+}
+
+impl std::fmt::Display for Linearisation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.modes)?;
+        writeln!(
+            f,
+            "mesh stiffness over the mesh period: min {:.4e}, mean {:.4e}, max {:.4e} N/m",
+            self.stiffness_min_n_per_m, self.stiffness_n_per_m, self.stiffness_max_n_per_m
+        )?;
+        writeln!(
+            f,
+            "mesh modes (>= {:.0} % mesh energy) over that range:",
+            100.0 * RESONANCE_MIN_MESH_ENERGY
+        )?;
+        for b in &self.mesh_mode_bands {
+            writeln!(
+                f,
+                "  mode {}: {:.1} Hz at min, {:.1} Hz at mean, {:.1} Hz at max stiffness (mesh E {:.3})",
+                b.index + 1,
+                b.frequency_at_min_stiffness_hz,
+                b.frequency_hz,
+                b.frequency_at_max_stiffness_hz,
+                b.mesh_energy_fraction
+            )?;
+        }
+        writeln!(
+            f,
+            "resonance margins at f_m = {:.1} Hz (|k f_m - f_mode| / f_mode):",
+            self.mesh_frequency_hz
+        )?;
+        for m in &self.resonance_margin {
+            write!(f, "  {} f_m = {:>7.1} Hz:", m.harmonic, m.frequency_hz)?;
+            match (m.nearest_mode_hz, m.separation_rel, m.nearest_mode_band_hz) {
+                (Some(fm), Some(r), Some([lo, hi])) => writeln!(
+                    f,
+                    " nearest mesh mode {fm:.1} Hz, separation {:.1} % (mode band {lo:.0}-{hi:.0} Hz, {:.1} % from it)",
+                    100.0 * r,
+                    100.0 * m.band_separation_rel.unwrap_or(0.0)
+                )?,
+                _ => writeln!(f, " no mesh mode")?,
+            }
+        }
+        Ok(())
+    }
 }

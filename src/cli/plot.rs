@@ -182,12 +182,8 @@ pub fn run(c: Command) -> Result<()> {
                     .as_ref()
                     .context("--modes: the file stores no configuration")?;
                 let modes = tribogear::analysis::modes::natural_modes_from_config(cfg)?;
-                opts.natural_hz = modes
-                    .modes
-                    .iter()
-                    .filter(|m| !m.rigid_body && m.mesh_energy_fraction > 0.01)
-                    .map(|m| m.frequency_hz)
-                    .collect();
+                opts.natural_hz =
+                    modes.mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
             }
             (figures::spectrum(&rec, &a.signal, &opts)?, a.out.out)
         }

@@ -184,12 +184,8 @@ pub fn run(a: Args) -> Result<()> {
     let z = cfg.gear.teeth_pinion;
     let f_mesh = fp * z as f64;
     let modes = natural_modes_from_config(&cfg)?;
-    let natural: Vec<f64> = modes
-        .modes
-        .iter()
-        .filter(|m| !m.rigid_body && m.mesh_energy_fraction > 0.01)
-        .map(|m| m.frequency_hz)
-        .collect();
+    let natural: Vec<f64> =
+        modes.mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
 
     // figure 4b: mesh stiffness
     eprintln!("reproduce: mesh stiffness");

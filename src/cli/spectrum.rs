@@ -65,12 +65,8 @@ pub fn run(a: Args) -> Result<()> {
     let x = &x[x.len() - revs * per_rev..];
     let s = amplitude_spectrum(x, 1.0 / dt);
     let modes = natural_modes_from_config(&cfg)?;
-    let natural: Vec<f64> = modes
-        .modes
-        .iter()
-        .filter(|m| !m.rigid_body && m.mesh_energy_fraction > 0.01)
-        .map(|m| m.frequency_hz)
-        .collect();
+    let natural: Vec<f64> =
+        modes.mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
     let report = Report {
         file: a.file.display().to_string(),
         signal: a.signal.clone(),

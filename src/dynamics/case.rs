@@ -280,3 +280,49 @@ pub fn simulate(
         wall_s,
     })
 }
+
+/// The mesh stiffness the equations of motion of `model` linearise about: k_m of the model's
+/// pair law at the static tooth force T_p / r_bp over one mesh period of the healthy pair
+/// ([`super::linearise::mesh_stiffness_at_load`], eqs. 10-13), with
+/// `cfg.stiffness.samples_per_mesh` samples. The laws are those [`simulate`] runs: the map law
+/// (TDC, DDC), the traditional table fixed at the static load, the constant Hertz contact.
+/// `map` is needed except for `hertz`; `cfg.crack` and `cfg.simulation.model` are ignored.
+pub fn static_mesh_stiffness(
+    cfg: &Config,
+    model: ContactModel,
+    map: Option<&ContactMap>,
+) -> Result<super::linearise::StaticMeshStiffness, CaseError> {
+    use super::linearise::mesh_stiffness_at_load;
+    let mut healthy = cfg.clone();
+    healthy.crack.severity = 0.0;
+    let cs = CaseSetup::new(&healthy)?;
+    let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
+    let samples = cfg.stiffness.samples_per_mesh;
+    let map = || map.ok_or(CaseError::NeedsMap(model));
+    let mu = cfg.dynamics.dry_friction_coefficient;
+    match model {
+        ContactModel::Hertz => {
+            let law = HertzLaw {
+                table: cs.table.clone(),
+                hertz_n_per_m: cs.structure.hertz_n_per_m,
+                mu,
+            };
+            mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)
+        }
+        ContactModel::Traditional => {
+            let dry = map_law(&healthy, map()?, cs.table.clone(), false)?;
+            let table = traditional_table(&cs.pair, &cs.table, &dry, f_static)
+                .map_err(CaseError::StaticSharing)?;
+            let law = HertzLaw {
+                table,
+                hertz_n_per_m: f64::INFINITY,
+                mu,
+            };
+            mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)
+        }
+        ContactModel::Ddc | ContactModel::Tdc => {
+            let law = map_law(&healthy, map()?, cs.table, model == ContactModel::Tdc)?;
+            mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)
+        }
+    }
+}

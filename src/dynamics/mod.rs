@@ -4,11 +4,13 @@
 pub mod case;
 pub mod coupled;
 pub mod laws;
+pub mod linearise;
 pub mod mesh;
 pub mod model;
 pub mod newmark;
 pub mod run;
 
+pub use linearise::{mesh_stiffness_at_load, StaticMeshStiffness};
 pub use mesh::{FilmArm, GearMesh, PairLaw, Surface};
 pub use model::{MeshEvaluation, MeshLaw, Plant, NDOF};
 pub use newmark::{DynamicsError, Newmark, State, StepOutput};
