@@ -211,6 +211,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             print!("| best of 2.00-3.00 step 0.05: ");
             row(jg, ratio, km, &lin, &v);
         }
+        // the k_z / k_m interval that meets both statements, J_g = 4.77e-2, step 0.01
+        let ok: Vec<f64> = (0..=100)
+            .map(|i| 2.0 + 0.01 * i as f64)
+            .filter(|r| {
+                let lin = linearisation(&with(&cfg, 4.77e-2, r * km, r * km), &k).unwrap();
+                let v = verdict(&lin);
+                v.min_margin >= MARGIN_REL && v.mode_in_band.is_some()
+            })
+            .collect();
+        println!(
+            "\nJ_g 4.77e-2: k_z / k_m meeting all, step 0.01: {:?}",
+            ok.iter().map(|r| format!("{r:.2}")).collect::<Vec<_>>()
+        );
         // k_x: the x modes carry no mesh energy; their margin to 1..3 f_m for x_p
         println!("\nx (OLOA) bearing modes vs 1..3 f_m, J_g 4.77e-2:");
         for i in 0..=4 {
@@ -230,6 +243,56 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
         println!();
+    }
+    candidates(&cfg, &map)?;
+    Ok(())
+}
+
+/// Named parameter sets in absolute values, each under both models' stiffness: the modes
+/// with their mesh energy and every margin (including the modes below 10 % mesh energy).
+fn candidates(cfg: &Config, map: &ContactMap) -> Result<(), Box<dyn std::error::Error>> {
+    let sets = [
+        ("today (paper.toml)", 4.77e-2, 1.5e9, 1.5e9),
+        ("Table 1 J_g", 4.77e-4, 1.5e9, 1.5e9),
+        ("Table 1 J_g, recommended k_b", 4.77e-4, 1.12e9, 1.2e9),
+        ("middle of 2-3 k_m", 4.77e-2, 1.28e9, 1.28e9),
+        ("recommended", 4.77e-2, 1.12e9, 1.2e9),
+        ("recommended, solid-disc J_g", 4.16e-2, 1.12e9, 1.2e9),
+        ("recommended, k_z -5 %", 4.77e-2, 1.064e9, 1.2e9),
+        ("recommended, k_z +5 %", 4.77e-2, 1.176e9, 1.2e9),
+    ];
+    println!("## candidate sets\n");
+    println!("| set | model | J_g (kg m^2) | k_z, k_x (N/m) | k_z/k_m, k_x/k_m | modes Hz (mesh E) | margins 1..4 f_m | x-mode margin 1..3 f_m | mesh mode in band | away (>= 10 %) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for model in [ContactModel::Tdc, ContactModel::Ddc] {
+        let k = static_mesh_stiffness(cfg, model, Some(map))?;
+        let km = k.mean_n_per_m;
+        for (name, jg, kz, kx) in sets {
+            let lin = linearisation(&with(cfg, jg, kz, kx), &k)?;
+            let v = verdict(&lin);
+            let modes: Vec<String> = lin
+                .modes
+                .elastic()
+                .map(|m| format!("{:.0} ({:.2})", m.frequency_hz, m.mesh_energy_fraction))
+                .collect();
+            let margins: Vec<String> = lin
+                .resonance_margin
+                .iter()
+                .map(|m| format!("{:.1} %", 100.0 * m.separation_rel.unwrap()))
+                .collect();
+            println!(
+                "| {name} | {model:?} | {jg:.3e} | {kz:.3e}, {kx:.3e} | {:.2}, {:.2} | {} | {} | {:.1} % | {} | {} |",
+                kz / km,
+                kx / km,
+                modes.join(", "),
+                margins.join(", "),
+                100.0 * x_margin(&lin),
+                v.mode_in_band
+                    .map(|f| format!("{f:.0}"))
+                    .unwrap_or_else(|| "no".into()),
+                if v.min_margin >= MARGIN_REL { "yes" } else { "no" }
+            );
+        }
     }
     Ok(())
 }

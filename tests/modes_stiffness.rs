@@ -41,6 +41,10 @@ fn hertz_model_stiffness_is_the_constant_hertz_mean() {
     let cfg = Config::paper();
     let k = static_mesh_stiffness(&cfg, ContactModel::Hertz, None).unwrap();
     let before = mean_mesh_stiffness(&cfg).unwrap();
+    println!(
+        "hertz: relative gap {:.2e}",
+        (k.mean_n_per_m / before - 1.0).abs()
+    );
     // the HertzLaw interpolates k_li linearly on 2049 points (dynamics::case::TABLE_POINTS):
     // its error, h^2/8 k_li'' relative to k_li with h = 6 um, is below 1e-7
     assert!(
@@ -88,6 +92,7 @@ fn map_model_stiffness_is_eq_10_from_the_map_in_single_contact() {
         let lookup =
             MapLookup::new(&map, cfg.operating.pinion_speed_rpm, lubricated, true).unwrap();
         let mut single = 0;
+        let mut worst: f64 = 0.0;
         for i in 0..k.theta_rad.len() {
             let f = k.pair_force_n[i];
             // load balance of eq. 13 in every sample
@@ -102,9 +107,10 @@ fn map_model_stiffness_is_eq_10_from_the_map_in_single_contact() {
             let c = lookup.sample(f_static, s).unwrap().compliance_m_per_n;
             let k_li = structure.k_li_n_per_m(s, false).unwrap();
             let k_e = 1.0 / (1.0 / k_li + c); // eq. 10
-                                              // the same node data interpolated along different paths between position nodes
-                                              // (at equal deflection vs at equal load): second order in the cell, measured
-                                              // below 2e-4 on this 17-position map
+            worst = worst.max((k.k_mesh_n_per_m[i] - k_e).abs() / k_e);
+            // the same node data interpolated along different paths between position nodes
+            // (at equal deflection vs at equal load): second order in the cell, measured
+            // below 2e-4 on this 17-position map
             assert!(
                 (k.k_mesh_n_per_m[i] - k_e).abs() < 1e-3 * k_e,
                 "{model:?} s {s}: {} vs {k_e}",
@@ -112,6 +118,7 @@ fn map_model_stiffness_is_eq_10_from_the_map_in_single_contact() {
             );
         }
         assert!(single > 4, "{single} single-contact samples");
+        println!("{model:?}: largest relative gap to eq. 10 in single contact {worst:.2e}");
     }
     // the film adds compliance: TDC is softer than DDC
     let ddc = static_mesh_stiffness(&cfg, ContactModel::Ddc, Some(&map)).unwrap();
@@ -119,6 +126,10 @@ fn map_model_stiffness_is_eq_10_from_the_map_in_single_contact() {
     assert!(tdc.mean_n_per_m < ddc.mean_n_per_m);
     // traditional: DDC's stiffness frozen at the static load, so the same at the static load
     let trad = static_mesh_stiffness(&cfg, ContactModel::Traditional, Some(&map)).unwrap();
+    println!(
+        "traditional vs ddc: relative gap {:.2e}",
+        (trad.mean_n_per_m / ddc.mean_n_per_m - 1.0).abs()
+    );
     assert!((trad.mean_n_per_m - ddc.mean_n_per_m).abs() < 2e-3 * ddc.mean_n_per_m);
     // no map, no map model
     assert!(static_mesh_stiffness(&cfg, ContactModel::Ddc, None).is_err());
