@@ -29,8 +29,7 @@ fn modes(jg: f64, kb: f64, k_mesh: f64) -> Modes {
 
 /// Elastic modes that deflect the mesh noticeably (visible in the DTE).
 fn mesh_modes(m: &Modes) -> Vec<(f64, f64)> {
-    m.elastic()
-        .filter(|x| x.mesh_energy_fraction > 0.05)
+    m.mesh_modes(0.05)
         .map(|x| (x.frequency_hz, x.mesh_energy_fraction))
         .collect()
 }

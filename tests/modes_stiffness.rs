@@ -45,8 +45,8 @@ fn hertz_model_stiffness_is_the_constant_hertz_mean() {
         "hertz: relative gap {:.2e}",
         (k.mean_n_per_m / before - 1.0).abs()
     );
-    // the HertzLaw interpolates k_li linearly on 2049 points (dynamics::case::TABLE_POINTS):
-    // its error, h^2/8 k_li'' relative to k_li with h = 6 um, is below 1e-7
+    // the HertzLaw interpolates k_li linearly on 2049 points (dynamics::case::TABLE_POINTS,
+    // h = 6 um): measured 4.2e-8 on the mean
     assert!(
         (k.mean_n_per_m - before).abs() < 1e-7 * before,
         "{} vs {before}",
@@ -110,7 +110,7 @@ fn map_model_stiffness_is_eq_10_from_the_map_in_single_contact() {
             worst = worst.max((k.k_mesh_n_per_m[i] - k_e).abs() / k_e);
             // the same node data interpolated along different paths between position nodes
             // (at equal deflection vs at equal load): second order in the cell, measured
-            // below 2e-4 on this 17-position map
+            // 4.2e-4 on this 17-position map (both models)
             assert!(
                 (k.k_mesh_n_per_m[i] - k_e).abs() < 1e-3 * k_e,
                 "{model:?} s {s}: {} vs {k_e}",
