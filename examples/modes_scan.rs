@@ -11,8 +11,20 @@
 //!     cargo run --release --example modes_scan -- [MAP.h5] [--config F]
 //!
 //! (default map: the first `maps/<config stem>-*.h5`). Prints markdown tables.
+//!
+//! Result on the default paper map (k_m at the static load: TDC 5.113e8, DDC 5.169e8 N/m):
+//! today's k_b = 1.5e9 N/m (2.9 k_m) puts the theta_p mesh mode 2 % below 2 f_m = 3360 Hz.
+//! With J_g = 4.77e-2 (a disc scaled like Table 1's J_p gives 4.78e-2) every statement holds
+//! for k_z = 2.01-2.33 k_m (TDC) and 2.00-2.29 k_m (DDC): the theta_p mode drops below
+//! 2 f_m / 1.1 while the z_p mesh mode stays above 3 f_m / 0.9 and inside 4.8-5.8 kHz.
+//! k_z = 1.12e9 N/m (2.2 k_m) is near the best margin (11-12 % for 2 f_m and 3 f_m, both
+//! models, and still >= 10 % at +-5 %); k_x = 1.2e9 N/m keeps the x modes 18 % from 1..3 f_m.
+//! Table 1's J_g = 4.77e-4 is far from resonance but has no mesh mode below 13 kHz. Caveat:
+//! the z_g bearing mode (~5 % mesh energy, below the criterion) sits 5-10 % above f_m there.
 
-use tribogear::analysis::modes::{linearisation, Linearisation, RESONANCE_MIN_MESH_ENERGY};
+use tribogear::analysis::modes::{
+    linearisation, resonance_margins, Linearisation, RESONANCE_MIN_MESH_ENERGY,
+};
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::static_mesh_stiffness;
 use tribogear::maps::store::ContactMap;
@@ -223,6 +235,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!(
             "\nJ_g 4.77e-2: k_z / k_m meeting all, step 0.01: {:?}",
             ok.iter().map(|r| format!("{r:.2}")).collect::<Vec<_>>()
+        );
+        // the same with the weakly coupled modes (>= 5 % mesh energy: the z_g bearing mode)
+        let ok5: Vec<f64> = (0..=100)
+            .map(|i| 2.0 + 0.01 * i as f64)
+            .filter(|r| {
+                let lin = linearisation(&with(&cfg, 4.77e-2, r * km, r * km), &k).unwrap();
+                let [lo, hi] = &lin.modes_at_stiffness_range;
+                let m = resonance_margins(&lin.modes, [lo, hi], lin.mesh_frequency_hz, 3, 0.05);
+                m.iter().all(|x| x.separation_rel.unwrap() >= MARGIN_REL)
+                    && verdict(&lin).mode_in_band.is_some()
+            })
+            .collect();
+        println!(
+            "J_g 4.77e-2: the same counting modes with >= 5 % mesh energy: {:?}",
+            ok5.iter().map(|r| format!("{r:.2}")).collect::<Vec<_>>()
         );
         // k_x: the x modes carry no mesh energy; their margin to 1..3 f_m for x_p
         println!("\nx (OLOA) bearing modes vs 1..3 f_m, J_g 4.77e-2:");

@@ -135,6 +135,29 @@ fn map_model_stiffness_is_eq_10_from_the_map_in_single_contact() {
     assert!(static_mesh_stiffness(&cfg, ContactModel::Ddc, None).is_err());
 }
 
+/// With rigid bearings the only mesh mode is the 1-DOF torsional one,
+/// omega^2 = k_m / m_e with m_e = J_p J_g / (J_p r_bg^2 + J_g r_bp^2): its frequency returns
+/// the stiffness the linearisation was given.
+#[test]
+fn torsional_mode_returns_the_model_stiffness() {
+    let mut cfg = Config::paper();
+    cfg.dynamics.bearing_stiffness_loa_n_per_m = 1e15;
+    cfg.dynamics.bearing_stiffness_oloa_n_per_m = 1e15;
+    let k = static_mesh_stiffness(&cfg, ContactModel::Hertz, None).unwrap();
+    let lin = linearisation(&cfg, &k).unwrap();
+    let tors = lin.modes.mesh_modes(0.99).collect::<Vec<_>>();
+    assert_eq!(tors.len(), 1, "{tors:?}");
+    let pair = tribogear::geometry::GearPair::from_config(&cfg).unwrap();
+    let m_e = tribogear::dynamics::laws::mesh_equivalent_mass_kg(&cfg, &pair);
+    let w = 2.0 * std::f64::consts::PI * tors[0].frequency_hz;
+    // bearings 1e15 N/m against k_m ~ 6e8: the torsional mode is lowered by ~k_m / k_b
+    assert!((w * w * m_e / k.mean_n_per_m - 1.0).abs() < 1e-5);
+    let b = &lin.mesh_mode_bands[0];
+    let f = |k: f64| (k / m_e).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((b.frequency_at_min_stiffness_hz / f(k.min_n_per_m) - 1.0).abs() < 1e-5);
+    assert!((b.frequency_at_max_stiffness_hz / f(k.max_n_per_m) - 1.0).abs() < 1e-5);
+}
+
 #[test]
 fn resonance_margins_follow_the_listed_modes() {
     let cfg = Config::paper();
