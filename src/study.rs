@@ -6,10 +6,10 @@
 //! 0, 0.35 and 0.7 (the paper's 0-70 %): see [`FINDINGS`] for each one's test.
 
 use crate::analysis::indicators::Indicators;
-use crate::analysis::modes::natural_modes_from_config;
+use crate::analysis::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::analysis::spectrum::{amplitude_spectrum, Spectrum};
 use crate::config::{Config, ContactModel, LimitLineShape, SeverityReference};
-use crate::dynamics::case::{simulate, CaseError};
+use crate::dynamics::case::{simulate, static_mesh_stiffness, CaseError};
 use crate::dynamics::run::Record;
 use crate::geometry::GearPair;
 use crate::maps::ContactMap;
@@ -196,22 +196,28 @@ pub fn findings(cfg: &Config, map: &ContactMap) -> Result<Findings, CaseError> {
             .expect("every case ran")
     };
     let rises = |m: ContactModel, f: &dyn Fn(&RunIndicators) -> f64| {
-        CRACKS.windows(2).all(|w| f(&get(m, w[1])) > f(&get(m, w[0])))
+        CRACKS
+            .windows(2)
+            .all(|w| f(&get(m, w[1])) > f(&get(m, w[0])))
     };
     let (t7, d7, t0) = (
         get(ContactModel::Tdc, 0.7),
         get(ContactModel::Ddc, 0.7),
         get(ContactModel::Tdc, 0.0),
     );
-    // clusters: around each elastic mode that carries >= 10 % of the mesh strain energy
-    let modes = natural_modes_from_config(cfg)?;
+    // clusters: around each elastic mode that carries >= 10 % of the mesh strain energy, at
+    // the TDC model's own linearisation (`tribogear modes --model tdc`)
+    let k = static_mesh_stiffness(cfg, ContactModel::Tdc, Some(map))?;
+    let lin = linearisation(cfg, &k)?;
     let spectrum = tdc70.expect("tdc 0.7 ran");
     let mut best: Option<Cluster> = None;
-    for m in modes.elastic().filter(|m| m.mesh_energy_fraction >= 0.1) {
+    for m in lin.modes.mesh_modes(RESONANCE_MIN_MESH_ENERGY) {
         let band = (0.85 * m.frequency_hz, 1.15 * m.frequency_hz);
         if let Some(c) = cluster(&spectrum, band, f_mesh) {
             let ok = c.peaks_hz.len() >= 5 && (c.median_spacing_hz - f_pinion).abs() <= 2.0;
-            let better = best.as_ref().is_none_or(|b| c.peaks_hz.len() > b.peaks_hz.len());
+            let better = best
+                .as_ref()
+                .is_none_or(|b| c.peaks_hz.len() > b.peaks_hz.len());
             if ok && better {
                 best = Some(c);
             }
@@ -286,7 +292,11 @@ pub fn default_assumptions(cfg: &Config, k_mesh_n_per_m: f64) -> Vec<Assumption>
         Assumption {
             name: "bearing_stiffness",
             key: "dynamics.bearing_stiffness_{loa,oloa}_n_per_m",
-            values: vec![2.0 * k_mesh_n_per_m, 2.5 * k_mesh_n_per_m, 3.0 * k_mesh_n_per_m],
+            values: vec![
+                2.0 * k_mesh_n_per_m,
+                2.5 * k_mesh_n_per_m,
+                3.0 * k_mesh_n_per_m,
+            ],
         },
         Assumption {
             name: "kernel_reference_length",
@@ -368,15 +378,18 @@ pub fn sensitivity<E: From<CaseError>>(
             name: a.name.to_string(),
             key: a.key.to_string(),
             values: a.values.clone(),
-            findings: FINDINGS.iter().map(|f| (f.0.to_string(), Vec::new())).collect(),
+            findings: FINDINGS
+                .iter()
+                .map(|f| (f.0.to_string(), Vec::new()))
+                .collect(),
             tdc_dte_rms_70_m: Vec::new(),
             ddc_dte_rms_70_m: Vec::new(),
         };
         for &v in &a.values {
             let mut c = cfg.clone();
             apply(&mut c, a, v);
-            let same_map = crate::maps::store::physics_hash(&c)
-                == crate::maps::store::physics_hash(cfg);
+            let same_map =
+                crate::maps::store::physics_hash(&c) == crate::maps::store::physics_hash(cfg);
             let f = if same_map {
                 findings(&c, &base_map)?
             } else {

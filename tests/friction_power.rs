@@ -47,11 +47,12 @@ where
             0.0,
             0.0,
         ];
-        let mut p = 0.0;
-        for k in 0..NDOF {
-            let friction = step.generalized_force[k] + plant.a[k] * step.mesh.mesh_force_n;
-            p += friction * (state.v[k] + nominal[k]);
-        }
+        let p: f64 = (0..NDOF)
+            .map(|k| {
+                let friction = step.generalized_force[k] + plant.a[k] * step.mesh.mesh_force_n;
+                friction * (state.v[k] + nominal[k])
+            })
+            .sum();
         let mut expected = 0.0;
         let mut slowest = f64::INFINITY;
         for j in 0..2 {

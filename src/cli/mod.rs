@@ -7,6 +7,7 @@ pub mod maps;
 mod modes;
 mod plot;
 mod reproduce;
+mod sensitivity;
 mod simulate;
 mod spectrum;
 mod stiffness;
@@ -49,6 +50,8 @@ enum Command {
     Plot(plot::Command),
     /// The paper's study end to end: runs, check, figures and a report in one folder.
     Reproduce(reproduce::Args),
+    /// The paper's findings under one-at-a-time variations of its unstated parameters.
+    Sensitivity(sensitivity::Args),
 }
 
 /// Parse the command line and run.
@@ -65,6 +68,7 @@ pub fn run() -> Result<()> {
         Command::Spectrum(a) => spectrum::run(a),
         Command::Plot(c) => plot::run(c),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Sensitivity(a) => sensitivity::run(a),
     }
 }
 
