@@ -24,9 +24,9 @@
 //! on the workspace grid mixed in active-set changes (1.65 % noise at 150 N on a widened
 //! lubricated grid).
 
+use super::error::EhlError;
+use super::input::ContactInput;
 use super::kernel::ElasticKernel;
-use super::solver::EhlWorkspace;
-use super::{ContactInput, EhlError};
 use std::f64::consts::PI;
 
 /// Half-extent of the dry grid in Hertz half-widths of the solved load.
@@ -64,15 +64,24 @@ pub struct DrySolution {
 #[derive(Debug)]
 pub(crate) struct DryGrid {
     n: usize,
+    /// Node spacing and nodes in units of the solved load's Hertz half-width.
     dx: f64,
     x: Vec<f64>,
     kern: ElasticKernel,
+    /// Dimensionless pressure `p/p_h`.
     p: Vec<f64>,
+    /// Gap in units of `b^2/R` (0 in contact).
     gap: Vec<f64>,
+    /// Scratch: the deflection `K P` (main solve), the residual (compliance solve).
     y: Vec<f64>,
+    /// Conjugate direction.
     t: Vec<f64>,
+    /// `M t` with the compliance matrix `M = -K/pi`.
     r: Vec<f64>,
+    /// Previous pressure (main solve), the solution `v` (compliance solve).
     old: Vec<f64>,
+    /// Loaded nodes `p > 0` fixed for the compliance solve.
+    active: Vec<bool>,
 }
 
 impl DryGrid {
@@ -90,6 +99,7 @@ impl DryGrid {
             t: vec![0.0; n],
             r: vec![0.0; n],
             old: vec![0.0; n],
+            active: vec![false; n],
         }
     }
 
@@ -217,7 +227,10 @@ impl DryGrid {
         let n = self.n;
         // v in self.old, residual in self.gap-sized buffers: reuse t (direction), r (M t),
         // y (residual)
-        let act: Vec<bool> = self.p.iter().map(|p| *p > 0.0).collect();
+        for (a, p) in self.active.iter_mut().zip(&self.p) {
+            *a = *p > 0.0;
+        }
+        let act = &self.active;
         let nc = act.iter().filter(|a| **a).count();
         if nc == 0 {
             return Err(0);
@@ -261,15 +274,19 @@ impl DryGrid {
     }
 }
 
-impl EhlWorkspace {
-    /// Dry contact solve (see [`DrySolution`] and the module documentation of `ehl::dry`).
-    pub fn solve_dry(&mut self, c: &ContactInput) -> Result<DrySolution, EhlError> {
+impl DryGrid {
+    /// Dry contact of `c` on this grid to the relative pressure tolerance `tol`, with the
+    /// kernel reference length `x0_m` (see [`DrySolution`] and the module documentation).
+    pub(crate) fn solve_contact(
+        &mut self,
+        c: &ContactInput,
+        tol: f64,
+        x0_m: f64,
+    ) -> Result<DrySolution, EhlError> {
         c.validate(false)?;
         let b = c.hertz_b_m();
         let ph = c.hertz_p_pa();
         let hs = b * b / c.r_eq_m;
-        let tol = self.s.tol_p.min(1e-8);
-        let x0 = self.s.x0_m;
         let n = self.n;
         let not_conv = |it: usize| EhlError::NotConverged {
             iterations: it,
@@ -283,38 +300,22 @@ impl EhlWorkspace {
             moes_l: f64::NAN,
             nodes: n,
         };
-        let g = self.dry_grid();
-        let (hc, it) = g.solve(1.0, tol).map_err(not_conv)?;
-        let lnb = (b / x0).ln();
+        let (hc, it) = self.solve(1.0, tol).map_err(not_conv)?;
+        let lnb = (b / x0_m).ln();
         // h0 = -hs (Hc + lnb * sum P dX / pi), sum P dX = pi/2
         let h0_m = -hs * (hc + 0.5 * lnb);
         // compliance: load = (pi/2) F/F_ref on the fixed grid of F_ref = F
-        let (dhc, cit) = g.dhc_dload().map_err(not_conv)?;
+        let (dhc, cit) = self.dhc_dload().map_err(not_conv)?;
         let dh0_dload = -hs * (dhc + lnb / PI);
         let compliance_m_per_n = dh0_dload * 0.5 * PI / c.force_n;
-        let x_m: Vec<f64> = g.x.iter().map(|x| x * b).collect();
-        let p_pa: Vec<f64> = g.p.iter().map(|p| p * ph).collect();
-        let gap_m: Vec<f64> = g.gap.iter().map(|v| v.max(0.0) * hs).collect();
-        let p_max_pa = p_pa.iter().cloned().fold(0.0, f64::max);
-        let (mut lo, mut hi) = (usize::MAX, 0);
-        for (i, &p) in g.p.iter().enumerate() {
-            if p > 0.0 {
-                lo = lo.min(i);
-                hi = hi.max(i);
-            }
-        }
-        let half_width_m = if hi >= lo {
-            0.5 * ((hi - lo) as f64 + 1.0) * g.dx * b
-        } else {
-            0.0
-        };
+        let p_pa: Vec<f64> = self.p.iter().map(|p| p * ph).collect();
         let sol = DrySolution {
-            x_m,
+            x_m: self.x.iter().map(|x| x * b).collect(),
+            p_max_pa: p_pa.iter().cloned().fold(0.0, f64::max),
             p_pa,
-            gap_m,
+            gap_m: self.gap.iter().map(|v| v.max(0.0) * hs).collect(),
             h0_m,
-            p_max_pa,
-            half_width_m,
+            half_width_m: self.loaded_half_width() * b,
             compliance_m_per_n,
             iterations: it,
             compliance_iterations: cit,
@@ -335,6 +336,22 @@ impl EhlWorkspace {
             });
         }
         Ok(sol)
+    }
+
+    /// Half the extent of the loaded cells (in units of `b`), 0 if none.
+    fn loaded_half_width(&self) -> f64 {
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for (i, &p) in self.p.iter().enumerate() {
+            if p > 0.0 {
+                lo = lo.min(i);
+                hi = hi.max(i);
+            }
+        }
+        if hi >= lo {
+            0.5 * ((hi - lo) as f64 + 1.0) * self.dx
+        } else {
+            0.0
+        }
     }
 }
 
