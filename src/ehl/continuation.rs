@@ -34,7 +34,7 @@ impl EhlWorkspace {
         if !ok {
             self.init_hertz(c, pr, 1.0);
             self.init_hc_moes(c, pr);
-            ok = self.newton(pr, self.s.max_iter, &mut it).is_ok();
+            ok = self.newton(pr, self.settings.max_iter, &mut it).is_ok();
         }
         if ok {
             return Ok(it);
@@ -63,7 +63,7 @@ impl EhlWorkspace {
             self.init_hertz(c, pr, 1.0);
             self.init_hc_moes(c, pr);
         }
-        self.newton(pr, self.s.max_iter.min(CASCADE_MAX_ITER), it)
+        self.newton(pr, self.settings.max_iter.min(CASCADE_MAX_ITER), it)
             .is_ok()
     }
 
@@ -85,7 +85,9 @@ impl EhlWorkspace {
         self.init_hc_moes(&cc, pr);
         for &f in fr.iter() {
             sub.load = pr.load * f;
-            if let Err((residual_p, residual_w)) = self.newton(&sub, 2 * self.s.max_iter, &mut it) {
+            if let Err((residual_p, residual_w)) =
+                self.newton(&sub, 2 * self.settings.max_iter, &mut it)
+            {
                 let g = c.groups(pr.lub);
                 return Err(EhlError::NotConverged {
                     iterations: it,

@@ -108,10 +108,30 @@ impl DryGrid {
     fn solve(&mut self, f: f64, tol: f64) -> Result<(f64, usize), usize> {
         let n = self.n;
         let load = 0.5 * PI * f;
-        let dx = self.dx;
-        // initial guess: Hertz of this load
+        self.hertz_start(f);
+        let mut g_old = 1.0;
+        let mut delta = 0.0;
+        let max_it = 20 * n;
+        for it in 0..max_it {
+            let (gg, nc) = self.gap_and_direction(delta, g_old);
+            g_old = gg.max(1e-300);
+            let tau = self.step_size(nc);
+            let overlap = self.update_pressure(tau);
+            delta = if overlap { 0.0 } else { 1.0 };
+            let Some(change) = self.balance_load(load) else {
+                break;
+            };
+            if change < tol && it > 2 {
+                return Ok((self.final_gap(), it + 1));
+            }
+        }
+        Err(max_it)
+    }
+
+    /// Initial guess: the Hertz pressure of load `f`; no conjugate direction yet.
+    fn hertz_start(&mut self, f: f64) {
         let a = f.sqrt();
-        for i in 0..n {
+        for i in 0..self.n {
             let t = self.x[i] / a;
             self.p[i] = if t.abs() < 1.0 {
                 a * (1.0 - t * t).sqrt()
@@ -120,105 +140,128 @@ impl DryGrid {
             };
             self.t[i] = 0.0;
         }
-        let mut g_old = 1.0;
-        let mut delta = 0.0;
-        let max_it = 20 * n;
-        for it in 0..max_it {
-            // gap without rigid shift: X^2/2 - K P/pi
-            self.kern.convolve(&self.p, &mut self.y);
-            let mut gsum = 0.0;
-            let mut nc = 0usize;
-            for i in 0..n {
-                self.gap[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
-                if self.p[i] > 0.0 {
-                    gsum += self.gap[i];
-                    nc += 1;
-                }
-            }
-            let gbar = if nc > 0 { gsum / nc as f64 } else { 0.0 };
-            let mut gg = 0.0;
-            for i in 0..n {
-                self.gap[i] -= gbar;
-                if self.p[i] > 0.0 {
-                    gg += self.gap[i] * self.gap[i];
-                }
-            }
-            for i in 0..n {
-                self.t[i] = if self.p[i] > 0.0 {
-                    self.gap[i] + delta * (gg / g_old) * self.t[i]
-                } else {
-                    0.0
-                };
-            }
-            g_old = gg.max(1e-300);
-            // r = M t with M = -K/pi (compliance, increases the gap)
-            self.kern.convolve(&self.t, &mut self.r);
-            let mut rsum = 0.0;
-            for v in self.r.iter_mut() {
-                *v = -*v / PI;
-            }
-            for i in 0..n {
-                if self.p[i] > 0.0 {
-                    rsum += self.r[i];
-                }
-            }
-            let rbar = if nc > 0 { rsum / nc as f64 } else { 0.0 };
-            let (mut num, mut den) = (0.0, 0.0);
-            for i in 0..n {
-                if self.p[i] > 0.0 {
-                    self.r[i] -= rbar;
-                    num += self.gap[i] * self.t[i];
-                    den += self.r[i] * self.t[i];
-                }
-            }
-            let tau = if den != 0.0 { num / den } else { 0.0 };
-            self.old.copy_from_slice(&self.p);
-            for i in 0..n {
-                if self.p[i] > 0.0 {
-                    self.p[i] = (self.p[i] - tau * self.t[i]).max(0.0);
-                }
-            }
-            let mut overlap = false;
-            for i in 0..n {
-                if self.old[i] <= 0.0 && self.gap[i] < 0.0 {
-                    self.p[i] -= tau * self.gap[i];
-                    overlap = true;
-                }
-            }
-            delta = if overlap { 0.0 } else { 1.0 };
-            self.p[0] = 0.0;
-            self.p[n - 1] = 0.0;
-            let s: f64 = dx * self.p.iter().sum::<f64>();
-            if s.is_nan() || s <= 0.0 {
-                break;
-            }
-            for p in self.p.iter_mut() {
-                *p *= load / s;
-            }
-            let (mut dsum, mut psum) = (0.0, 0.0);
-            for i in 0..n {
-                dsum += (self.p[i] - self.old[i]).abs();
-                psum += self.p[i];
-            }
-            if dsum / psum < tol && it > 2 {
-                // final gap and rigid shift: gap = Hc + X^2/2 - KP/pi = 0 on contact
-                self.kern.convolve(&self.p, &mut self.y);
-                let (mut s0, mut m0) = (0.0, 0usize);
-                for i in 0..n {
-                    self.gap[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
-                    if self.p[i] > 0.0 {
-                        s0 += self.gap[i];
-                        m0 += 1;
-                    }
-                }
-                let hc = -s0 / m0.max(1) as f64;
-                for v in self.gap.iter_mut() {
-                    *v += hc;
-                }
-                return Ok((hc, it + 1));
+    }
+
+    /// The gap without rigid shift, `X^2/2 - K P/pi`, less its mean over the loaded nodes,
+    /// and the new conjugate direction `t` (restarted when `delta = 0`). Returns (the squared
+    /// gap norm over the loaded nodes, their count).
+    fn gap_and_direction(&mut self, delta: f64, g_old: f64) -> (f64, usize) {
+        let n = self.n;
+        self.kern.convolve(&self.p, &mut self.y);
+        let mut gsum = 0.0;
+        let mut nc = 0usize;
+        for i in 0..n {
+            self.gap[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
+            if self.p[i] > 0.0 {
+                gsum += self.gap[i];
+                nc += 1;
             }
         }
-        Err(max_it)
+        let gbar = if nc > 0 { gsum / nc as f64 } else { 0.0 };
+        let mut gg = 0.0;
+        for i in 0..n {
+            self.gap[i] -= gbar;
+            if self.p[i] > 0.0 {
+                gg += self.gap[i] * self.gap[i];
+            }
+        }
+        for i in 0..n {
+            self.t[i] = if self.p[i] > 0.0 {
+                self.gap[i] + delta * (gg / g_old) * self.t[i]
+            } else {
+                0.0
+            };
+        }
+        (gg, nc)
+    }
+
+    /// CG step length `tau = (gap . t)/(t . M t)` over the `nc` loaded nodes with the
+    /// compliance `M = -K/pi` (it increases the gap), `M t` less its mean.
+    fn step_size(&mut self, nc: usize) -> f64 {
+        let n = self.n;
+        self.kern.convolve(&self.t, &mut self.r);
+        let mut rsum = 0.0;
+        for v in self.r.iter_mut() {
+            *v = -*v / PI;
+        }
+        for i in 0..n {
+            if self.p[i] > 0.0 {
+                rsum += self.r[i];
+            }
+        }
+        let rbar = if nc > 0 { rsum / nc as f64 } else { 0.0 };
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..n {
+            if self.p[i] > 0.0 {
+                self.r[i] -= rbar;
+                num += self.gap[i] * self.t[i];
+                den += self.r[i] * self.t[i];
+            }
+        }
+        if den != 0.0 {
+            num / den
+        } else {
+            0.0
+        }
+    }
+
+    /// `p -= tau t` on the loaded nodes (clamped at 0); unloaded nodes that overlap
+    /// (negative gap) are loaded. Keeps the old pressure in `old`; returns whether any
+    /// node overlapped (the next direction then restarts).
+    fn update_pressure(&mut self, tau: f64) -> bool {
+        self.old.copy_from_slice(&self.p);
+        for i in 0..self.n {
+            if self.p[i] > 0.0 {
+                self.p[i] = (self.p[i] - tau * self.t[i]).max(0.0);
+            }
+        }
+        let mut overlap = false;
+        for i in 0..self.n {
+            if self.old[i] <= 0.0 && self.gap[i] < 0.0 {
+                self.p[i] -= tau * self.gap[i];
+                overlap = true;
+            }
+        }
+        overlap
+    }
+
+    /// Zero end pressures and scale `p` to the load (eq. 16); returns the relative pressure
+    /// change `sum|p - old|/sum p`, or None if the pressure vanished or is NaN.
+    fn balance_load(&mut self, load: f64) -> Option<f64> {
+        let n = self.n;
+        self.p[0] = 0.0;
+        self.p[n - 1] = 0.0;
+        let s: f64 = self.dx * self.p.iter().sum::<f64>();
+        if s.is_nan() || s <= 0.0 {
+            return None;
+        }
+        for p in self.p.iter_mut() {
+            *p *= load / s;
+        }
+        let (mut dsum, mut psum) = (0.0, 0.0);
+        for i in 0..n {
+            dsum += (self.p[i] - self.old[i]).abs();
+            psum += self.p[i];
+        }
+        Some(dsum / psum)
+    }
+
+    /// Final gap and rigid shift: gap = Hc + X^2/2 - KP/pi = 0 on contact; returns Hc.
+    fn final_gap(&mut self) -> f64 {
+        self.kern.convolve(&self.p, &mut self.y);
+        let (mut s0, mut m0) = (0.0, 0usize);
+        for i in 0..self.n {
+            self.gap[i] = 0.5 * self.x[i] * self.x[i] - self.y[i] / PI;
+            if self.p[i] > 0.0 {
+                s0 += self.gap[i];
+                m0 += 1;
+            }
+        }
+        let hc = -s0 / m0.max(1) as f64;
+        for v in self.gap.iter_mut() {
+            *v += hc;
+        }
+        hc
     }
 
     /// `dHc/dload` at the current solution with the active set `C = {p > 0}` fixed: CG on

@@ -102,7 +102,7 @@ impl EhlWorkspace {
             if !eps_p.is_finite() || !self.it.hc.is_finite() {
                 return Err(last);
             }
-            if alpha == 1.0 && eps_p <= self.s.tol_p && eps_w <= self.s.tol_w {
+            if alpha == 1.0 && eps_p <= self.settings.tol_p && eps_w <= self.settings.tol_w {
                 self.film(pr);
                 self.last_eps = last;
                 return Ok(last);
@@ -176,7 +176,7 @@ impl EhlWorkspace {
             (STEADY_FORCING, LIN_TOL)
         };
         let lin_tol = if pr.q_old.is_some() {
-            (fc * eps_p).max(TRANSIENT_TARGET_FORCING * self.s.tol_p / eps_p)
+            (fc * eps_p).max(TRANSIENT_TARGET_FORCING * self.settings.tol_p / eps_p)
         } else {
             fc * eps_p
         };

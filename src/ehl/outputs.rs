@@ -63,7 +63,7 @@ impl EhlWorkspace {
         let hs = sc.h_scale();
         self.film(pr);
         self.props(pr);
-        let lnb = (sc.b / self.s.x0_m).ln();
+        let lnb = (sc.b / self.settings.x0_m).ln();
         let psum_dx = self.grid.dx * self.it.p.iter().sum::<f64>();
         let h0_m = -hs * (self.it.hc + lnb * psum_dx / PI);
         let x_m: Vec<f64> = self.grid.x.iter().map(|x| x * sc.b).collect();
@@ -88,8 +88,8 @@ impl EhlWorkspace {
         };
         let state = TransientState {
             sc,
-            x_in: self.s.x_in_over_b,
-            x_out: self.s.x_out_over_b,
+            x_in: self.settings.x_in_over_b,
+            x_out: self.settings.x_out_over_b,
             p: self.it.p.clone(),
             hc: self.it.hc,
             q: self.reynolds.q.clone(),

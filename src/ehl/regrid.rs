@@ -59,12 +59,12 @@ impl EhlWorkspace {
         }
         p[0] = 0.0;
         p[n - 1] = 0.0;
-        let lnb = (sc.b / self.s.x0_m).ln();
+        let lnb = (sc.b / self.settings.x0_m).ln();
         let hc = -st.h0_m / hs_n - lnb * self.grid.dx * p.iter().sum::<f64>() / PI;
         TransientState {
             sc,
-            x_in: self.s.x_in_over_b,
-            x_out: self.s.x_out_over_b,
+            x_in: self.settings.x_in_over_b,
+            x_out: self.settings.x_out_over_b,
             p,
             hc,
             q,
@@ -88,10 +88,7 @@ impl EhlWorkspace {
     ) -> Result<TransientState, EhlError> {
         c.validate(true)?;
         if st.p.len() < 2 {
-            return Err(EhlError::StateMismatch {
-                state_nodes: st.p.len(),
-                nodes: self.grid.n,
-            });
+            return Err(self.state_mismatch(st));
         }
         Ok(self.regrid_state(st, Scales::of(c), lub))
     }

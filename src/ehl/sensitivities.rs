@@ -41,7 +41,7 @@ impl EhlWorkspace {
         self.linear.rhs[1] = 0.5 * PI / sc.w;
         self.linear_solve(SENS_TOL, SENS_MAX_IT);
         let dhc_a = self.linear.hc_change(&self.grid);
-        let dh0_dw = -hs * (dhc_a + (sc.b / self.s.x0_m).ln() / (2.0 * sc.w));
+        let dh0_dw = -hs * (dhc_a + (sc.b / self.settings.x0_m).ln() / (2.0 * sc.w));
         let compliance = dh0_dw / c.face_width_m;
         if pr.q_old.is_some() {
             // transient step: (a) is the tangent compliance at the fixed previous time level

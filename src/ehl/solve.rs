@@ -21,12 +21,11 @@ impl EhlWorkspace {
         c: &ContactInput,
         lub: &Lubricant,
     ) -> Result<EhlSolution, EhlError> {
-        c.validate(true)?;
-        lub.validate()?;
+        self.check_inputs(c, lub, None)?;
         let sc = Scales::of(c);
         let pr = Problem::new(c, lub, sc);
         let iters = self.solve_fresh(c, &pr)?;
-        self.finish(c, &pr, iters, self.s.sensitivities, 0.0)
+        self.finish(c, &pr, iters, self.settings.sensitivities, 0.0)
     }
 
     /// Steady solve warm-started from a previous solution's state (same grid). Useful when
@@ -37,9 +36,7 @@ impl EhlWorkspace {
         lub: &Lubricant,
         start: &TransientState,
     ) -> Result<EhlSolution, EhlError> {
-        c.validate(true)?;
-        lub.validate()?;
-        self.check_state(start)?;
+        self.check_inputs(c, lub, Some(start))?;
         let sc = Scales::of(c);
         let pr = Problem::new(c, lub, sc);
         // rescale the start pressure to the new reference (same X grid in units of b)
@@ -49,11 +46,11 @@ impl EhlWorkspace {
         }
         let mut it = 0;
         self.init_hc_moes(c, &pr);
-        match self.newton(&pr, self.s.max_iter, &mut it) {
-            Ok(_) => self.finish(c, &pr, it, self.s.sensitivities, 0.0),
+        match self.newton(&pr, self.settings.max_iter, &mut it) {
+            Ok(_) => self.finish(c, &pr, it, self.settings.sensitivities, 0.0),
             Err(_) => {
                 let more = self.solve_fresh(c, &pr)?;
-                self.finish(c, &pr, it + more, self.s.sensitivities, 0.0)
+                self.finish(c, &pr, it + more, self.settings.sensitivities, 0.0)
             }
         }
     }
@@ -68,18 +65,16 @@ impl EhlWorkspace {
         lub: &Lubricant,
         state: &TransientState,
     ) -> Result<EhlSolution, EhlError> {
-        c.validate(true)?;
-        lub.validate()?;
-        self.check_state(state)?;
+        self.check_inputs(c, lub, Some(state))?;
         self.check_fits(c, state)?;
         let pr = Problem::new(c, lub, state.sc);
         self.it.p.copy_from_slice(&state.p);
         self.it.hc = state.hc;
         let mut it = 0;
-        if self.newton(&pr, self.s.max_iter, &mut it).is_err() {
+        if self.newton(&pr, self.settings.max_iter, &mut it).is_err() {
             it += self.solve_continuation(c, &pr)?;
         }
-        self.finish(c, &pr, it, self.s.sensitivities, state.time_s)
+        self.finish(c, &pr, it, self.settings.sensitivities, state.time_s)
     }
 
     /// One backward-Euler step of the transient eq. 14 over `dt_s` from `prev` (warm started
@@ -98,9 +93,7 @@ impl EhlWorkspace {
         prev: &TransientState,
         dt_s: f64,
     ) -> Result<(EhlSolution, TransientState), EhlError> {
-        c.validate(true)?;
-        lub.validate()?;
-        self.check_state(prev)?;
+        self.check_inputs(c, lub, Some(prev))?;
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(EhlError::InvalidInput {
                 name: "dt_s",
@@ -124,7 +117,7 @@ impl EhlWorkspace {
         pr.beta = sc.b / (pr.u_e * dt_s);
         pr.q_old = Some(&prev.q);
         let it = self.transient_newton(c, &pr, prev)?;
-        let sol = self.finish(c, &pr, it, self.s.sensitivities, prev.time_s + dt_s)?;
+        let sol = self.finish(c, &pr, it, self.settings.sensitivities, prev.time_s + dt_s)?;
         let st = sol.transient_state();
         Ok((sol, st))
     }
@@ -146,14 +139,14 @@ impl EhlWorkspace {
         }
         self.precond.scales = Some(pr.sc);
         let mut it = 0;
-        let mut conv = self.newton(pr, self.s.max_iter, &mut it);
+        let mut conv = self.newton(pr, self.settings.max_iter, &mut it);
         if conv.is_err() {
             // retry from the previous level with fresh preconditioners
             self.precond.valid = false;
             self.it.p.copy_from_slice(&prev.p);
             self.it.hc = prev.hc;
             self.precond.strict = true;
-            conv = self.newton(pr, self.s.max_iter, &mut it);
+            conv = self.newton(pr, self.settings.max_iter, &mut it);
             self.precond.strict = false;
         }
         if conv.is_err() {
@@ -167,29 +160,36 @@ impl EhlWorkspace {
     /// documentation of `ehl::dry`).
     pub fn solve_dry(&mut self, c: &ContactInput) -> Result<DrySolution, EhlError> {
         c.validate(false)?;
-        let tol = self.s.tol_p.min(1e-8);
-        let x0 = self.s.x0_m;
+        let tol = self.settings.tol_p.min(1e-8);
+        let x0 = self.settings.x0_m;
         self.dry_grid().solve_contact(c, tol, x0)
     }
 
-    /// The state must come from a workspace with this grid.
-    fn check_state(&self, st: &TransientState) -> Result<(), EhlError> {
-        if st.p.len() != self.grid.n
-            || st.x_in != self.s.x_in_over_b
-            || st.x_out != self.s.x_out_over_b
-        {
-            return Err(EhlError::StateMismatch {
-                state_nodes: st.p.len(),
-                nodes: self.grid.n,
-            });
+    /// Valid inputs and, if given, a state from a workspace with this grid.
+    fn check_inputs(
+        &self,
+        c: &ContactInput,
+        lub: &Lubricant,
+        state: Option<&TransientState>,
+    ) -> Result<(), EhlError> {
+        c.validate(true)?;
+        lub.validate()?;
+        match state {
+            Some(st)
+                if st.p.len() != self.grid.n
+                    || st.x_in != self.settings.x_in_over_b
+                    || st.x_out != self.settings.x_out_over_b =>
+            {
+                Err(self.state_mismatch(st))
+            }
+            _ => Ok(()),
         }
-        Ok(())
     }
 
     /// The contact of `c` must fit the state's grid.
     fn check_fits(&self, c: &ContactInput, st: &TransientState) -> Result<(), EhlError> {
         let ba = c.hertz_b_m() / st.sc.b;
-        if ba > 0.9 * self.s.x_out_over_b.min(-self.s.x_in_over_b) {
+        if ba > 0.9 * self.settings.x_out_over_b.min(-self.settings.x_in_over_b) {
             return Err(EhlError::InvalidInput {
                 name: "hertz_b / state reference b (load grew beyond the state's grid; start a new state from a steady solve)",
                 value: ba,

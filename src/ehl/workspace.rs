@@ -8,6 +8,7 @@ use super::precond::Preconditioner;
 use super::problem::{Eq19, Problem};
 use super::reynolds::ReynoldsRows;
 use super::settings::SolverSettings;
+use super::state::TransientState;
 use std::f64::consts::PI;
 
 /// Nested iteration stops halving the grid below this many nodes.
@@ -34,7 +35,7 @@ pub(super) struct Iterate {
 /// grid on the first dry solve. One workspace per thread.
 #[derive(Debug)]
 pub struct EhlWorkspace {
-    pub(super) s: SolverSettings,
+    pub(super) settings: SolverSettings,
     pub(super) grid: Grid,
     pub(super) it: Iterate,
     pub(super) reynolds: ReynoldsRows,
@@ -60,7 +61,7 @@ impl EhlWorkspace {
         let n = grid.n;
         let precond = Preconditioner::new(n, s.precond_band, &grid.kern);
         Ok(Self {
-            s: *s,
+            settings: *s,
             grid,
             it: Iterate {
                 p: vec![0.0; n],
@@ -90,7 +91,7 @@ impl EhlWorkspace {
 
     /// The settings this workspace was built for.
     pub fn settings(&self) -> &SolverSettings {
-        &self.s
+        &self.settings
     }
 
     /// The dry-contact grid (same node count), allocated on first use.
@@ -118,12 +119,20 @@ impl EhlWorkspace {
     pub(super) fn residual_jacobian(&mut self, pr: &Problem) {
         let (g, it) = (&self.grid, &self.it);
         self.reynolds
-            .assemble(&it.p, &it.h, g.dx, self.s.upwind, pr);
+            .assemble(&it.p, &it.h, g.dx, self.settings.upwind, pr);
+    }
+
+    /// The error for a state that does not fit this workspace's grid.
+    pub(super) fn state_mismatch(&self, st: &TransientState) -> EhlError {
+        EhlError::StateMismatch {
+            state_nodes: st.p.len(),
+            nodes: self.grid.n,
+        }
     }
 
     /// Node nearest to `x = 0`.
     pub(super) fn center_index(&self) -> usize {
-        let i = ((-self.s.x_in_over_b) / self.grid.dx).round() as usize;
+        let i = ((-self.settings.x_in_over_b) / self.grid.dx).round() as usize;
         i.min(self.grid.n - 1)
     }
 }
