@@ -217,3 +217,32 @@ fn dry_compliance_smooth_along_load_axis() {
         assert!((w[0] - 2.0 * w[1] + w[2]).abs() < 1e-5, "{w:?}");
     }
 }
+
+/// The dry solve reports its real conjugate-gradient work: fewer iterations than the limit
+/// (20 per node) and the final pressure criterion, above 0 and below the tolerance
+/// `min(tol_p, 1e-8)`; the load balance to round-off. (Before, the residual was not reported
+/// and `ehl --dry --json` printed 0.)
+#[test]
+fn dry_reports_iterations_and_residual() {
+    for nodes in [200usize, 1024] {
+        let s = SolverSettings {
+            nodes,
+            ..Default::default()
+        };
+        let tol = s.tol_p.min(1e-8);
+        for f in [500.0, 10135.0] {
+            let d = solve_dry(&contact(f), &s).unwrap();
+            assert!(
+                d.iterations > 3 && d.iterations < 20 * nodes,
+                "{nodes} nodes, {f} N: {} iterations",
+                d.iterations
+            );
+            assert!(
+                d.residual_p > 0.0 && d.residual_p < tol,
+                "{nodes} nodes, {f} N: residual_p {:e}",
+                d.residual_p
+            );
+            assert!(d.residual_w < 1e-12, "residual_w {:e}", d.residual_w);
+        }
+    }
+}

@@ -152,8 +152,8 @@ pub fn run(a: Args) -> Result<()> {
             moes_l: g.l,
             nodes: settings.nodes,
             iterations: d.iterations,
-            residual_p: 0.0,
-            residual_w: 0.0,
+            residual_p: d.residual_p,
+            residual_w: d.residual_w,
             wall_s: t0.elapsed().as_secs_f64(),
         }
     } else {

@@ -32,6 +32,24 @@ use std::f64::consts::PI;
 /// Half-extent of the dry grid in Hertz half-widths of the solved load.
 pub const DRY_HALF_DOMAIN: f64 = 1.25;
 
+/// Conjugate-gradient iterations of the contact solve per grid node (limit `20 n`).
+const CONTACT_MAX_IT_PER_NODE: usize = 20;
+/// Conjugate-gradient iterations of the compliance solve per grid node (limit `4 n`).
+const COMPLIANCE_MAX_IT_PER_NODE: usize = 4;
+/// Relative residual norm the compliance solve reaches.
+const COMPLIANCE_TOL: f64 = 1e-13;
+
+/// A converged conjugate-gradient solve: (value, iterations, final relative residual).
+type CgDone = (f64, usize, f64);
+
+/// Where a conjugate-gradient solve stopped without converging.
+#[derive(Debug, Clone, Copy)]
+struct CgStop {
+    iterations: usize,
+    /// Last relative residual (NaN if none was measured).
+    residual: f64,
+}
+
 /// Dry contact solution (SI units).
 #[derive(Debug, Clone)]
 pub struct DrySolution {
@@ -52,6 +70,11 @@ pub struct DrySolution {
     pub compliance_m_per_n: f64,
     /// Conjugate-gradient iterations of the main solve.
     pub iterations: usize,
+    /// Final relative pressure change `sum|p - p~|/sum p` of the main solve (the eq.-19
+    /// pressure criterion; below the tolerance `min(tol_p, 1e-8)`).
+    pub residual_p: f64,
+    /// Final relative load error `|sum p dx - w|/w`.
+    pub residual_w: f64,
     /// Conjugate-gradient iterations of the compliance solve.
     pub compliance_iterations: usize,
     /// Hertz half-width (m).
@@ -104,14 +127,16 @@ impl DryGrid {
     }
 
     /// Polonsky-Keer CG for the dimensionless problem (load `f pi/2`, unit curvature, grid in
-    /// units of the b of the load `f = 1`). Leaves P in `p` and the gap in `gap`; returns (Hc, its).
-    fn solve(&mut self, f: f64, tol: f64) -> Result<(f64, usize), usize> {
+    /// units of the b of the load `f = 1`). Leaves P in `p` and the gap in `gap`; returns (Hc,
+    /// iterations, final relative pressure change).
+    fn solve(&mut self, f: f64, tol: f64) -> Result<CgDone, CgStop> {
         let n = self.n;
         let load = 0.5 * PI * f;
         self.hertz_start(f);
         let mut g_old = 1.0;
         let mut delta = 0.0;
-        let max_it = 20 * n;
+        let max_it = CONTACT_MAX_IT_PER_NODE * n;
+        let mut residual = f64::NAN;
         for it in 0..max_it {
             let (gg, nc) = self.gap_and_direction(delta, g_old);
             g_old = gg.max(1e-300);
@@ -121,11 +146,15 @@ impl DryGrid {
             let Some(change) = self.balance_load(load) else {
                 break;
             };
+            residual = change;
             if change < tol && it > 2 {
-                return Ok((self.final_gap(), it + 1));
+                return Ok((self.final_gap(), it + 1, change));
             }
         }
-        Err(max_it)
+        Err(CgStop {
+            iterations: max_it,
+            residual,
+        })
     }
 
     /// Initial guess: the Hertz pressure of load `f`; no conjugate direction yet.
@@ -265,8 +294,9 @@ impl DryGrid {
     }
 
     /// `dHc/dload` at the current solution with the active set `C = {p > 0}` fixed: CG on
-    /// `M_CC v = 1` (`M = -K/pi`), then `dHc/dload = -1/(dX sum v)`. Returns (value, its).
-    fn dhc_dload(&mut self) -> Result<(f64, usize), usize> {
+    /// `M_CC v = 1` (`M = -K/pi`), then `dHc/dload = -1/(dX sum v)`. Returns (value,
+    /// iterations, final relative residual norm).
+    fn dhc_dload(&mut self) -> Result<CgDone, CgStop> {
         let n = self.n;
         // v in self.old, residual in self.gap-sized buffers: reuse t (direction), r (M t),
         // y (residual)
@@ -276,7 +306,10 @@ impl DryGrid {
         let act = &self.active;
         let nc = act.iter().filter(|a| **a).count();
         if nc == 0 {
-            return Err(0);
+            return Err(CgStop {
+                iterations: 0,
+                residual: f64::NAN,
+            });
         }
         for i in 0..n {
             self.old[i] = 0.0;
@@ -285,11 +318,11 @@ impl DryGrid {
         }
         let mut rr: f64 = nc as f64;
         let r0 = rr.sqrt();
-        let max_it = 4 * n;
+        let max_it = COMPLIANCE_MAX_IT_PER_NODE * n;
         for it in 0..max_it {
-            if rr.sqrt() <= 1e-13 * r0 {
+            if rr.sqrt() <= COMPLIANCE_TOL * r0 {
                 let s: f64 = self.old.iter().sum();
-                return Ok((-1.0 / (self.dx * s), it));
+                return Ok((-1.0 / (self.dx * s), it, rr.sqrt() / r0));
             }
             self.kern.convolve(&self.t, &mut self.r);
             let mut tmt = 0.0;
@@ -298,7 +331,10 @@ impl DryGrid {
                 tmt += self.t[i] * self.r[i];
             }
             if tmt.is_nan() || tmt <= 0.0 {
-                return Err(it);
+                return Err(CgStop {
+                    iterations: it,
+                    residual: rr.sqrt() / r0,
+                });
             }
             let a = rr / tmt;
             let mut rr_new = 0.0;
@@ -313,7 +349,10 @@ impl DryGrid {
                 self.t[i] = self.y[i] + bta * self.t[i];
             }
         }
-        Err(max_it)
+        Err(CgStop {
+            iterations: max_it,
+            residual: rr.sqrt() / r0,
+        })
     }
 }
 
@@ -331,24 +370,31 @@ impl DryGrid {
         let ph = c.hertz_p_pa();
         let hs = b * b / c.r_eq_m;
         let n = self.n;
-        let not_conv = |it: usize| EhlError::NotConverged {
-            iterations: it,
-            residual_p: f64::NAN,
-            residual_w: 0.0,
-            force_n: c.force_n,
-            r_eq_m: c.r_eq_m,
-            u_entrain_m_s: 0.0,
-            u_slide_m_s: 0.0,
-            moes_m: f64::NAN,
-            moes_l: f64::NAN,
-            nodes: n,
+        let not_conv = |solve: &'static str, tolerance: f64, max_it_per_node: usize| {
+            move |stop: CgStop| EhlError::DryNotConverged {
+                solve,
+                iterations: stop.iterations,
+                max_iterations: max_it_per_node * n,
+                residual: stop.residual,
+                tolerance,
+                force_n: c.force_n,
+                r_eq_m: c.r_eq_m,
+                nodes: n,
+            }
         };
-        let (hc, it) = self.solve(1.0, tol).map_err(not_conv)?;
+        let (hc, it, residual_p) =
+            self.solve(1.0, tol)
+                .map_err(not_conv("contact", tol, CONTACT_MAX_IT_PER_NODE))?;
+        let residual_w = (self.dx * self.p.iter().sum::<f64>() - 0.5 * PI).abs() / (0.5 * PI);
         let lnb = (b / x0_m).ln();
         // h0 = -hs (Hc + lnb * sum P dX / pi), sum P dX = pi/2
         let h0_m = -hs * (hc + 0.5 * lnb);
         // compliance: load = (pi/2) F/F_ref on the fixed grid of F_ref = F
-        let (dhc, cit) = self.dhc_dload().map_err(not_conv)?;
+        let (dhc, cit, _) = self.dhc_dload().map_err(not_conv(
+            "compliance",
+            COMPLIANCE_TOL,
+            COMPLIANCE_MAX_IT_PER_NODE,
+        ))?;
         let dh0_dload = -hs * (dhc + lnb / PI);
         let compliance_m_per_n = dh0_dload * 0.5 * PI / c.force_n;
         let p_pa: Vec<f64> = self.p.iter().map(|p| p * ph).collect();
@@ -361,6 +407,8 @@ impl DryGrid {
             half_width_m: self.loaded_half_width() * b,
             compliance_m_per_n,
             iterations: it,
+            residual_p,
+            residual_w,
             compliance_iterations: cit,
             hertz_b_m: b,
             hertz_p_pa: ph,
@@ -400,7 +448,36 @@ impl DryGrid {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_cases::pitch_contact;
     use super::*;
+
+    /// A contact solve that cannot reach its tolerance (0 here) within 20 iterations per node
+    /// fails with `DryNotConverged`, carrying the iterations done, the limit and the last
+    /// residual.
+    #[test]
+    fn non_convergence_is_a_typed_error() {
+        let mut g = DryGrid::new(64);
+        match g.solve_contact(&pitch_contact(10135.0, 2400.0, 1.0), 0.0, 2e-3) {
+            Err(EhlError::DryNotConverged {
+                solve,
+                iterations,
+                max_iterations,
+                residual,
+                tolerance,
+                nodes,
+                ..
+            }) => {
+                assert_eq!(solve, "contact");
+                assert_eq!((iterations, max_iterations, nodes), (20 * 64, 20 * 64, 64));
+                assert_eq!(tolerance, 0.0);
+                assert!(
+                    residual.is_finite() && residual >= 0.0,
+                    "residual {residual:e}"
+                );
+            }
+            other => panic!("expected DryNotConverged, got {other:?}"),
+        }
+    }
 
     /// The fixed-active-set derivative `dHc/dload` equals a central difference of two dry
     /// solves on the same grid at load `(pi/2)(1 +- d)` whose active sets are identical to the
@@ -409,13 +486,13 @@ mod tests {
     fn compliance_solve_matches_careful_finite_difference() {
         for n in [200usize, 1024] {
             let mut g = DryGrid::new(n);
-            let (_, _) = g.solve(1.0, 1e-13).unwrap();
+            g.solve(1.0, 1e-13).unwrap();
             let act: Vec<bool> = g.p.iter().map(|p| *p > 0.0).collect();
-            let (dhc, _) = g.dhc_dload().unwrap();
+            let (dhc, _, _) = g.dhc_dload().unwrap();
             let d = 1e-5;
-            let (hp, _) = g.solve(1.0 + d, 1e-13).unwrap();
+            let (hp, _, _) = g.solve(1.0 + d, 1e-13).unwrap();
             let act_p: Vec<bool> = g.p.iter().map(|p| *p > 0.0).collect();
-            let (hm, _) = g.solve(1.0 - d, 1e-13).unwrap();
+            let (hm, _, _) = g.solve(1.0 - d, 1e-13).unwrap();
             let act_m: Vec<bool> = g.p.iter().map(|p| *p > 0.0).collect();
             assert!(
                 act == act_p && act == act_m,

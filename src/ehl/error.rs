@@ -59,6 +59,28 @@ pub enum EhlError {
         /// Nodes in the workspace.
         nodes: usize,
     },
+    /// A conjugate-gradient solve of the dry contact (`solve`: "contact", or "compliance" for
+    /// the eq. 9 derivative) stopped before its tolerance (iteration limit, or breakdown).
+    #[error("dry {solve} solve not converged after {iterations} of {max_iterations} CG iterations (residual {residual:e}, tolerance {tolerance:e}) at F = {force_n} N, R = {r_eq_m} m, nodes = {nodes}")]
+    DryNotConverged {
+        /// Which solve.
+        solve: &'static str,
+        /// Iterations done.
+        iterations: usize,
+        /// Iteration limit.
+        max_iterations: usize,
+        /// Last relative residual (pressure change, or residual norm for "compliance"; NaN
+        /// if none was measured).
+        residual: f64,
+        /// Its tolerance.
+        tolerance: f64,
+        /// Force (N).
+        force_n: f64,
+        /// Radius (m).
+        r_eq_m: f64,
+        /// Grid nodes.
+        nodes: usize,
+    },
     /// The preconditioner of the sensitivity solves (eq. 9 compliance, squeeze damping) could
     /// not be built at the converged solution.
     #[error("EHL sensitivity preconditioner: {source} (F = {force_n} N, R = {r_eq_m} m, u_e = {u_entrain_m_s} m/s)")]
