@@ -73,14 +73,15 @@
 //! See [`EhlWorkspace`] for the entry points; free functions [`solve_steady`], [`solve_dry`],
 //! [`solve_transient`] allocate a workspace per call.
 //!
-//! # Files (one-way layers: a file uses only files listed before it; `error` is used by all)
+//! # Files (one-way layers: a file imports only files listed before it; `error` is used by all)
+//! * the paper's formulas: [`kernel`] (eq. 15 deflection), [`rheology`] (eqs. 14, 17
+//!   Ree-Eyring integrals), [`reference`] (Hertz, Moes, dimensionless groups);
 //! * data: `error` ([`EhlError`]), `lubricant`, `input` ([`ContactInput`]), `settings`,
 //!   `problem` (reference scales, dimensionless coefficients), `state` ([`TransientState`]),
 //!   `solution` ([`EhlSolution`]);
-//! * numerics without the workspace: [`kernel`], [`rheology`], [`reference`], `band` (band LU),
-//!   `gmres`, `low_rank` (Woodbury corrections), `grid`, `reynolds` (eq. 14 residual and
-//!   Jacobian), `precond`, `linear` (the matrix-free Jacobian in GMRES), `friction`
-//!   (eqs. 17-18), `dry` (the dry contact);
+//! * numerics without the workspace: `band` (band LU), `gmres`, `low_rank` (Woodbury
+//!   corrections), `grid`, `reynolds` (eq. 14 residual and Jacobian), `precond`, `linear` (the
+//!   matrix-free Jacobian in GMRES), `friction` (eqs. 17-18), `dry` (the dry contact);
 //! * the workspace and its phases: `workspace` (buffers), `newton`, `continuation` (initial
 //!   guesses, nested iteration, load continuation), `sensitivities`, `outputs`, `regrid`,
 //!   `solve` (the public entry points).

@@ -7,7 +7,7 @@
 
 use super::problem::{Problem, H_FLOOR};
 use super::rheology::eyring_flow_factor;
-use super::Upwind;
+use super::settings::Upwind;
 
 /// Nodal coefficients, face fluxes, residuals and Jacobian rows of eq. 14.
 #[derive(Debug)]

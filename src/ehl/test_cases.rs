@@ -1,6 +1,6 @@
 //! Contacts shared by the unit tests of `ehl`.
 
-use super::ContactInput;
+use super::input::ContactInput;
 use std::f64::consts::PI;
 
 /// The paper gear's pitch point at `rpm` with the gear speed scaled by `slide`.
