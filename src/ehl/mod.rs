@@ -75,7 +75,7 @@
 //!
 //! # Files (one-way layers: a file imports only files listed before it; `error` is used by all)
 //! * the paper's formulas: [`kernel`] (eq. 15 deflection), [`rheology`] (eqs. 14, 17
-//!   Ree-Eyring integrals), [`reference`] (Hertz, Moes, dimensionless groups);
+//!   Ree-Eyring integrals), [`reference`](mod@reference) (Hertz, Moes, dimensionless groups);
 //! * data: `error` ([`EhlError`]), `lubricant`, `input` ([`ContactInput`]), `settings`,
 //!   `problem` (reference scales, dimensionless coefficients), `state` ([`TransientState`]),
 //!   `solution` ([`EhlSolution`]);
