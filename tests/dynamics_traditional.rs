@@ -72,18 +72,20 @@ fn static_limit_dte_equals_static_deflection() {
     // At 20 rpm the mesh period (71 ms) is ~400 natural periods: the response is
     // quasi-static, and with no friction eps_d = b + (T_p / r_bp) / sum_j k_j(s_j) (eqs. 2, 11).
     let c = case(0.7, 0.0, 500.0);
-    let rec = simulate(&c, 20.0, 4096, 0.02, 0.1);
+    // (0.05 revolutions of start-up: the lightly damped bearing modes, zeta 0.02, decay in it)
+    let rec = simulate(&c, 20.0, 4096, 0.05, 0.1);
     let f = 500.0 / c.pair.pinion.base_m;
     let mut checked = 0;
     for i in (0..rec.t.len()).step_by(97) {
         let s = rec.s[i];
-        // skip samples within 10 % of a mesh period of a pair entering or leaving: the step
-        // in stiffness excites the mesh modes (2-6 kHz), which need a few ms to decay
+        // skip samples within 20 % of a mesh period of a pair entering or leaving: the step
+        // in stiffness excites the mesh and bearing modes (2-6 kHz, bearing damping ratio 0.02),
+        // which need several ms to decay
         let near_edge = s.iter().filter(|x| x.is_finite()).any(|&x| {
             let (lo, hi) = c.pair.single_zone_m();
             [c.pair.s_start_m, c.pair.s_end_m, lo, hi]
                 .iter()
-                .any(|e| (x - e).abs() < 0.1 * c.pair.base_pitch_m)
+                .any(|e| (x - e).abs() < 0.2 * c.pair.base_pitch_m)
         });
         if near_edge {
             continue;
@@ -149,16 +151,17 @@ fn friction_power_is_never_positive_and_reverses_at_pitch() {
 fn crack_raises_indicators_and_separation_appears_at_low_torque() {
     let healthy = Indicators::of(&simulate(&case(0.0, 0.07, 500.0), 2400.0, 128, 2.0, 1.0).dte);
     let cracked = Indicators::of(&simulate(&case(0.7, 0.07, 500.0), 2400.0, 128, 2.0, 1.0).dte);
-    // RMS is not asserted: at 2400 rpm the 2nd mesh harmonic (3360 Hz) sits on the 3375 Hz
-    // mode, and that resonant healthy response dominates the RMS; the crack's impulse shows in
+    // RMS is not asserted: it is dominated by the healthy mesh-harmonic response (near a
+    // resonance it hides the crack, configs/paper-resonant.toml); the crack's impulse shows in
     // the kurtosis and the peak-to-peak
     assert!(
         cracked.kurtosis > healthy.kurtosis,
         "{cracked:?} vs {healthy:?}"
     );
     assert!(cracked.peak_to_peak > healthy.peak_to_peak);
-    // near-zero torque at a speed near a resonance: the teeth lose contact at times
-    let light = simulate(&case(0.7, 0.07, 2.0), 2400.0, 128, 2.0, 1.0);
+    // near-zero torque at a speed near a resonance (2 f_m on the 2.99 kHz theta_p mode of the
+    // paper case at 2135 rpm, `tribogear modes`): the teeth lose contact at times
+    let light = simulate(&case(0.7, 0.07, 2.0), 2135.0, 128, 2.0, 1.0);
     let apart = light.mesh_force.iter().filter(|f| **f == 0.0).count();
     assert!(apart > 0, "no separation at 2 N m");
 }
