@@ -351,6 +351,35 @@ impl Check<'_> {
         }
     }
 
+    /// A list that must be non-empty, strictly increasing, each value in `range` (as in
+    /// [`Check::real`]); an error names the list element (`key[i]`).
+    fn increasing(&mut self, key: &str, v: &[f64], range: &str, unit: &str) {
+        if v.is_empty() {
+            self.errors.push(ConfigError::OutOfRange {
+                key: key.to_string(),
+                value: "[]".into(),
+                range: format!("a non-empty list of values in {range} {unit}")
+                    .trim_end()
+                    .to_string(),
+            });
+            return;
+        }
+        for (i, &x) in v.iter().enumerate() {
+            self.real(&format!("{key}[{i}]"), x, range, unit);
+            if i > 0 && !(x > v[i - 1]) {
+                self.errors.push(ConfigError::OutOfRange {
+                    key: format!("{key}[{i}]"),
+                    value: format!("{x}"),
+                    range: format!(
+                        "greater than {key}[{}] = {} (strictly increasing)",
+                        i - 1,
+                        v[i - 1]
+                    ),
+                });
+            }
+        }
+    }
+
     fn int(&mut self, key: &str, v: usize, lo: usize, hi: usize) {
         if v < lo || v > hi {
             self.errors.push(ConfigError::OutOfRange {
@@ -360,6 +389,35 @@ impl Check<'_> {
             });
         }
     }
+}
+
+/// Fewest Newmark steps per mesh period `simulation.steps_per_mesh` accepts. The DTE converges
+/// slowly in the step (the mesh stiffness jumps at every pair change): measured on the tiny
+/// case (`configs/tiny.toml`: TDC, 70 % crack, 2400 rpm, 1 revolution recorded), DTE RMS
+/// against 256 steps per mesh: 32 steps -10.6 %, 48 -5.4 %, 64 -3.6 %, 128 -0.9 % (the paper
+/// case runs 128); the report of 1 step per mesh: 7.8 um instead of 11.3 um.
+pub const MIN_STEPS_PER_MESH: usize = 64;
+
+/// Longest stretch of the TOML parser's message echoed back: a parse error quotes the
+/// offending line, which may be megabytes of junk.
+const MAX_ECHO_CHARS: usize = 200;
+
+/// `message` with every line cut to [`MAX_ECHO_CHARS`] characters (the cut says how much was
+/// left out).
+fn truncate_lines(message: &str) -> String {
+    message
+        .lines()
+        .map(|l| {
+            let n = l.chars().count();
+            if n <= MAX_ECHO_CHARS {
+                l.to_string()
+            } else {
+                let head: String = l.chars().take(MAX_ECHO_CHARS).collect();
+                format!("{head}... ({} more characters)", n - MAX_ECHO_CHARS)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 impl Config {
@@ -373,7 +431,7 @@ impl Config {
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, ConfigError> {
         let cfg: Config = toml::from_str(text).map_err(|e| ConfigError::Parse {
             source_name: source_name.to_string(),
-            message: e.to_string(),
+            message: truncate_lines(&e.to_string()),
         })?;
         cfg.validate()?;
         Ok(cfg)
@@ -484,10 +542,11 @@ impl Config {
             "",
         );
         let o = &self.operating;
+        // zero torque leaves no load to scale the map's load axis by (and no mesh force)
         c.real(
             "operating.pinion_torque_n_m",
             o.pinion_torque_n_m,
-            "[0, 1e6]",
+            "(0, 1e6]",
             "N m",
         );
         c.real(
@@ -563,6 +622,36 @@ impl Config {
         c.real("ehl.tol_pressure", e.tol_pressure, "[1e-14, 1e-2]", "");
         c.real("ehl.tol_load", e.tol_load, "[1e-14, 1e-2]", "");
         c.int("ehl.max_iterations", e.max_iterations, 1, 1_000_000);
+        let mp = &self.maps;
+        c.real(
+            "maps.load_min_fraction",
+            mp.load_min_fraction,
+            "(0, 100]",
+            "of T_p / r_bp",
+        );
+        c.real(
+            "maps.load_max_fraction",
+            mp.load_max_fraction,
+            "(0, 100]",
+            "of T_p / r_bp",
+        );
+        // two nodes per axis at least: the lookups interpolate in cells; the position axis
+        // puts the pitch point on a node with a cell on either side (three nodes)
+        c.int("maps.load_points", mp.load_points, 2, 100_000);
+        c.int("maps.position_points", mp.position_points, 3, 100_000);
+        c.real(
+            "maps.position_margin_m",
+            mp.position_margin_m,
+            "[0, 0.01]",
+            "m",
+        );
+        c.increasing(
+            "maps.crack_severities",
+            &mp.crack_severities,
+            &format!("[0, {max_severity})"),
+            "",
+        );
+        c.increasing("maps.speeds_rpm", &mp.speeds_rpm, "(0, 1e5]", "rpm");
         c.real(
             "maps.film_match_frequency_hz",
             self.maps.film_match_frequency_hz,
@@ -575,6 +664,41 @@ impl Config {
             4,
             1_000_000,
         );
+        let sim = &self.simulation;
+        c.int(
+            "simulation.steps_per_mesh",
+            sim.steps_per_mesh,
+            MIN_STEPS_PER_MESH,
+            1_000_000,
+        );
+        c.real(
+            "simulation.transient_revolutions",
+            sim.transient_revolutions,
+            "[0, 1e6]",
+            "revolutions",
+        );
+        c.real(
+            "simulation.revolutions",
+            sim.revolutions,
+            "(0, 1e6]",
+            "revolutions",
+        );
+        if mp.load_min_fraction >= mp.load_max_fraction {
+            errors.push(ConfigError::Inconsistent {
+                message: format!(
+                    "maps.load_min_fraction = {} must be smaller than maps.load_max_fraction = {}",
+                    mp.load_min_fraction, mp.load_max_fraction
+                ),
+            });
+        }
+        if mp.crack_severities.first().is_some_and(|&c| c != 0.0) {
+            errors.push(ConfigError::Inconsistent {
+                message: format!(
+                    "maps.crack_severities must start at 0 (the healthy tooth), found {:?}",
+                    mp.crack_severities
+                ),
+            });
+        }
 
         if errors.is_empty() && self.gear.bore_radius_pinion_m >= self.root_radius_pinion_m() {
             errors.push(ConfigError::Inconsistent {

@@ -1,8 +1,8 @@
 //! `tribogear check`: the surrogate against the fully coupled model over the same window
 //! (see `tribogear::dynamics::coupled`).
 
-use super::maps::load_or_build_map;
-use super::{load_config, ConfigArg};
+use super::maps::{default_map_path, load_or_build_map};
+use super::{check_memory_budget, load_config, positive, refuse_input_as_output, ConfigArg};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -13,6 +13,7 @@ use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, FilmModel, W
 use tribogear::io::output::{write_check_h5, Summary};
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,
@@ -130,16 +131,39 @@ pub fn run(a: Args) -> Result<()> {
         cfg.operating.pinion_speed_rpm = x;
     }
     cfg.validate().context("command-line options")?;
-    if !(a.cycles.is_finite() && a.cycles > 0.0) {
-        anyhow::bail!("--cycles {}: must be > 0", a.cycles);
+    positive("--cycles", a.cycles)?;
+    if !(a.lead_cycles.is_finite() && a.lead_cycles >= 0.0) {
+        anyhow::bail!(
+            "--lead-cycles {}: must be a finite number >= 0",
+            a.lead_cycles
+        );
     }
     if !(a.tol > 0.0 && a.tol < 0.1) {
         anyhow::bail!("--tol {}: must be in (0, 0.1)", a.tol);
     }
+    // two windows (surrogate and coupled) of lead + compared mesh periods
+    check_memory_budget(
+        (a.cycles + a.lead_cycles) * cfg.simulation.steps_per_mesh as f64,
+        2.0,
+    )?;
+    if let Some(p) = &a.out {
+        let map_path = a
+            .maps
+            .clone()
+            .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg));
+        let inputs: Vec<&std::path::Path> = a
+            .config
+            .config
+            .iter()
+            .map(PathBuf::as_path)
+            .chain([map_path.as_path()])
+            .collect();
+        refuse_input_as_output("--out", p, &inputs)?;
+    }
     let (map, path) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
     let settings = CheckSettings {
         cycles: a.cycles,
-        lead_cycles: a.lead_cycles.max(0.0),
+        lead_cycles: a.lead_cycles,
         force_tol: a.tol,
         film: match a.film {
             FilmArg::Transient => FilmModel::Transient,
@@ -162,7 +186,8 @@ pub fn run(a: Args) -> Result<()> {
     let out = check(&cfg, &map, &settings, |done, total| {
         pb.set_length(total);
         pb.set_position(done);
-    })?;
+    })
+    .with_context(|| format!("check mode over the map {}", path.display()))?;
     pb.finish_and_clear();
     if let Some(p) = &a.out {
         write_check_h5(p, &cfg, &out, &map.provenance.physics_hash)

@@ -12,6 +12,7 @@ use tribogear::ehl::EhlWorkspace;
 use tribogear::geometry::GearPair;
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,
@@ -74,6 +75,26 @@ struct Report {
     residual_p: f64,
     residual_w: f64,
     wall_s: f64,
+    /// Values to distrust, with the reason (also printed to stderr).
+    warnings: Vec<String>,
+}
+
+/// Largest friction coefficient |mu| that passes without a warning: lubricated (and dry
+/// steel) contacts stay far below 1; the Newtonian-Barus model has no limiting shear stress
+/// and at sliding positions reaches absurd values (1e15).
+const MU_PLAUSIBLE_MAX: f64 = 1.0;
+
+/// Warnings about the results of one solve.
+fn warnings(mu: f64) -> Vec<String> {
+    let mut w = Vec::new();
+    if !(mu.abs() <= MU_PLAUSIBLE_MAX) {
+        w.push(format!(
+            "implausible friction coefficient mu = {mu:e} (|mu| > {MU_PLAUSIBLE_MAX}): a \
+             Newtonian film (no limiting shear stress, e.g. --newtonian with --barus) shears \
+             without bound at sliding positions; the Ree-Eyring rheology gives usable values"
+        ));
+    }
+    w
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -111,9 +132,10 @@ pub fn run(a: Args) -> Result<()> {
             pair.s_end_m * 1e3
         );
     }
-    let force = a
-        .load
-        .unwrap_or(cfg.operating.pinion_torque_n_m / pair.pinion.base_m);
+    let force = match a.load {
+        Some(f) => super::positive("--load", f)?,
+        None => cfg.operating.pinion_torque_n_m / pair.pinion.base_m,
+    };
     let speed = cfg.operating.pinion_speed_rpm;
     let c = GearContact::new(&cfg, &pair).input(force, s, speed);
     let lub = lubricant(&cfg);
@@ -155,6 +177,7 @@ pub fn run(a: Args) -> Result<()> {
             residual_p: 0.0,
             residual_w: 0.0,
             wall_s: t0.elapsed().as_secs_f64(),
+            warnings: warnings(cfg.dynamics.dry_friction_coefficient),
         }
     } else {
         let r = ws.solve_steady(&c, &lub)?;
@@ -195,11 +218,15 @@ pub fn run(a: Args) -> Result<()> {
             residual_p: r.residual_p,
             residual_w: r.residual_w,
             wall_s: t0.elapsed().as_secs_f64(),
+            warnings: warnings(r.mu),
         }
     };
     if let Some(p) = &a.out {
         tribogear::io::write_atomic(p, csv.as_bytes())
             .with_context(|| format!("writing {}", p.display()))?;
+    }
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

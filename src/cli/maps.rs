@@ -1,15 +1,16 @@
 //! `tribogear maps build | merge | info | verify`: the offline stage.
 
-use super::{load_config, ConfigArg};
+use super::{load_config, read_map, refuse_input_as_output, ConfigArg, Interrupted};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 use tribogear::config::Config;
 use tribogear::geometry::GearPair;
-use tribogear::maps::build::{solve_point, solve_points, PointSolver};
+use tribogear::maps::build::{solve_point, solve_points_until, PointSolver};
 use tribogear::maps::store::ContactMap;
 use tribogear::maps::MapLookup;
 
@@ -26,6 +27,7 @@ pub enum Command {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct BuildArgs {
     #[command(flatten)]
     config: ConfigArg,
@@ -41,6 +43,9 @@ pub struct BuildArgs {
     /// Stop after solving N more points, leaving the checkpoint (run again to resume).
     #[arg(long, value_name = "N")]
     stop_after: Option<usize>,
+    /// Overwrite an existing --out file that is not this configuration's complete map.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -63,6 +68,7 @@ pub struct InfoArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct VerifyArgs {
     #[command(flatten)]
     config: ConfigArg,
@@ -120,7 +126,7 @@ pub fn load_or_build_map(
         );
         build_map(cfg, &path, None, None, None)?;
     }
-    let m = ContactMap::read(&path).with_context(|| format!("reading map {}", path.display()))?;
+    let m = read_map(&path)?;
     m.check_physics(cfg, &path.display().to_string())?;
     Ok((m, path))
 }
@@ -142,9 +148,145 @@ fn checkpoint_path(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
+/// The signal (SIGINT, SIGTERM) that asked a running build to stop, 0 while none did.
+static STOP_SIGNAL: OnceLock<Arc<AtomicUsize>> = OnceLock::new();
+/// Set once a stop was asked for, and after a build: a further signal then ends the
+/// process at once (the default action).
+static STOP_ARMED: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+
+/// The stop flag of `maps build`, with the handlers installed on first use: the first
+/// SIGINT/SIGTERM during a build sets it (the build writes its checkpoint and exits), a
+/// second one, or one after the build, terminates as usual.
+fn stop_signal() -> &'static Arc<AtomicUsize> {
+    STOP_SIGNAL.get_or_init(|| {
+        let flag = Arc::new(AtomicUsize::new(0));
+        let armed = STOP_ARMED
+            .get_or_init(|| Arc::new(AtomicBool::new(false)))
+            .clone();
+        for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+            // the conditional default first: it sees `armed` as it was before this signal
+            let ok = signal_hook::flag::register_conditional_default(sig, armed.clone())
+                .and_then(|_| signal_hook::flag::register(sig, armed.clone()))
+                .and_then(|_| signal_hook::flag::register_usize(sig, flag.clone(), sig as usize));
+            if let Err(e) = ok {
+                eprintln!("warning: no handler for signal {sig} ({e}): an interrupted build keeps only its last checkpoint");
+            }
+        }
+        flag
+    })
+}
+
+/// Dropped when a build ends, however it ends: signals terminate the process again.
+struct RestoreSignals;
+
+impl Drop for RestoreSignals {
+    fn drop(&mut self) {
+        if let Some(a) = STOP_ARMED.get() {
+            a.store(true, Ordering::SeqCst);
+        }
+    }
+}
+
+/// `OUT.lock`, held while a build writes OUT (and its checkpoint): a second build of the
+/// same target is refused while the first runs. Removed when dropped.
+struct BuildLock(PathBuf);
+
+impl BuildLock {
+    fn acquire(out: &Path) -> Result<Self> {
+        let mut name = out.file_name().unwrap_or_default().to_os_string();
+        name.push(".lock");
+        let lock = out.with_file_name(name);
+        if let Some(dir) = lock.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        for _ in 0..2 {
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&lock)
+            {
+                Ok(mut f) => {
+                    use std::io::Write;
+                    writeln!(f, "{}", std::process::id())?;
+                    return Ok(Self(lock));
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let text = std::fs::read_to_string(&lock).unwrap_or_default();
+                    match text.trim().parse::<u32>() {
+                        Ok(pid) if tribogear::io::process_alive(pid) => bail!(
+                            "another `maps build` (pid {pid}) is building {}: refusing to build \
+                             it twice at once (lock file {}; if that process is not a build, \
+                             delete the lock file)",
+                            out.display(),
+                            lock.display()
+                        ),
+                        _ => {
+                            eprintln!(
+                                "removing the stale lock {} (its build no longer runs)",
+                                lock.display()
+                            );
+                            let _ = std::fs::remove_file(&lock);
+                        }
+                    }
+                }
+                Err(e) => {
+                    return Err(e).with_context(|| format!("creating {}", lock.display()));
+                }
+            }
+        }
+        bail!("cannot take the lock {}", lock.display())
+    }
+}
+
+impl Drop for BuildLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// Merge the solved points of the map file `path` (a checkpoint, or a temporary file left by
+/// a killed build) into `map` when it holds the same grid and physics; says what it did.
+fn absorb(map: &mut ContactMap, path: &Path, what: &str) -> bool {
+    match read_map(path) {
+        Ok(old)
+            if old.grid == map.grid
+                && old.provenance.physics_hash == map.provenance.physics_hash =>
+        {
+            let before = map.done.iter().filter(|d| **d != 0).count();
+            if map.merge(&old).is_err() {
+                return false;
+            }
+            let after = map.done.iter().filter(|d| **d != 0).count();
+            map.provenance.build_wall_s =
+                map.provenance.build_wall_s.max(old.provenance.build_wall_s);
+            eprintln!(
+                "resuming from {what} {}: {} points solved there ({} new)",
+                path.display(),
+                old.done.iter().filter(|d| **d != 0).count(),
+                after - before
+            );
+            true
+        }
+        Ok(_) => {
+            eprintln!(
+                "ignoring {what} {}: another grid or configuration",
+                path.display()
+            );
+            false
+        }
+        Err(e) => {
+            eprintln!("ignoring {what} {}: {e:#}", path.display());
+            false
+        }
+    }
+}
+
 /// Build (or resume) the map of `cfg` into `out`; used by `maps build` and by `simulate` when
 /// the default map is missing. With `stop_after`, at most that many points are solved and
-/// only the checkpoint is written (returns `None`).
+/// only the checkpoint is written (returns `None`). Holds `OUT.lock` throughout; resumes from
+/// the checkpoint and from temporary files of killed builds of the same target (then removed).
+/// SIGINT/SIGTERM: the points being solved finish, the checkpoint is written, and
+/// [`Interrupted`] is returned.
 pub fn build_map(
     cfg: &Config,
     out: &Path,
@@ -154,19 +296,20 @@ pub fn build_map(
 ) -> Result<Option<ContactMap>> {
     let pair = GearPair::from_config(cfg)?;
     let ckpt = checkpoint_path(out);
+    let _lock = BuildLock::acquire(out)?;
+    let stop = stop_signal();
+    let _restore = RestoreSignals;
     let mut map = ContactMap::empty(cfg, &pair)?;
     if ckpt.exists() {
-        match ContactMap::read(&ckpt) {
-            Ok(old)
-                if old.grid == map.grid
-                    && old.provenance.physics_hash == map.provenance.physics_hash =>
-            {
-                eprintln!("resuming from checkpoint {}", ckpt.display());
-                map.merge(&old)?;
-                map.provenance.build_wall_s = old.provenance.build_wall_s;
-            }
-            _ => eprintln!("ignoring stale checkpoint {}", ckpt.display()),
-        }
+        absorb(&mut map, &ckpt, "checkpoint");
+    }
+    // killed during a checkpoint or the final write: complete temporary files, never renamed
+    let stale: Vec<PathBuf> = tribogear::io::stale_temps_of(&ckpt)
+        .into_iter()
+        .chain(tribogear::io::stale_temps_of(out))
+        .collect();
+    for t in &stale {
+        absorb(&mut map, t, "the temporary file of an interrupted build");
     }
     let mut todo: Vec<usize> = match shard {
         Some((i, n)) => map
@@ -197,12 +340,13 @@ pub fn build_map(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()?;
+    let stopped = || stop.load(Ordering::SeqCst) != 0;
     pool.install(|| {
-        solve_points(&solver, &grid, &todo, |r| {
+        solve_points_until(&solver, &grid, &todo, &stopped, |r| {
             let mut g = shared.lock().expect("lock");
             g.0.insert(&r);
             pb.inc(1);
-            if g.1.elapsed().as_secs_f64() > 10.0 {
+            if g.1.elapsed().as_secs_f64() > 10.0 && !stopped() {
                 g.0.provenance.build_wall_s = wall_before + t0.elapsed().as_secs_f64();
                 if let Err(e) = g.0.write(&ckpt) {
                     pb.println(format!("warning: checkpoint not written: {e}"));
@@ -215,14 +359,76 @@ pub fn build_map(
     let (mut map, _) = shared.into_inner().expect("lock");
     map.provenance.build_wall_s = wall_before + t0.elapsed().as_secs_f64();
     map.failures.sort();
-    if stopping {
+    let signal = stop.load(Ordering::SeqCst);
+    if stopping || signal != 0 {
         map.write(&ckpt)
             .with_context(|| format!("writing {}", ckpt.display()))?;
+        for t in &stale {
+            let _ = std::fs::remove_file(t);
+        }
+        if signal != 0 {
+            let kept = map.done.iter().filter(|d| **d != 0).count();
+            return Err(Interrupted {
+                signal: signal as i32,
+                message: format!(
+                    "maps build {} interrupted: checkpoint {} keeps {kept} of {} points; run \
+                     the same command again to resume",
+                    out.display(),
+                    ckpt.display(),
+                    map.done.len()
+                ),
+            }
+            .into());
+        }
         return Ok(None);
     }
     map.write(out)
         .with_context(|| format!("writing {}", out.display()))?;
     let _ = std::fs::remove_file(&ckpt);
+    for t in &stale {
+        let _ = std::fs::remove_file(t);
+    }
+    Ok(Some(map))
+}
+
+/// What `maps build --out OUT` does with an existing OUT (no `--force`): nothing when it is
+/// this configuration's map with every point (of the shard) solved; otherwise an error, so
+/// that a map of another configuration, or a foreign file, is never overwritten silently.
+fn existing_target(
+    cfg: &Config,
+    out: &Path,
+    shard: Option<(usize, usize)>,
+) -> Result<Option<ContactMap>> {
+    if !out.exists() {
+        return Ok(None);
+    }
+    let hint = "use --force to overwrite it, or choose another --out";
+    let map = read_map(out)
+        .with_context(|| format!("{} exists and is not a usable map; {hint}", out.display()))?;
+    map.check_physics(cfg, &out.display().to_string())
+        .with_context(|| format!("{} exists; {hint}", out.display()))?;
+    let pair = GearPair::from_config(cfg)?;
+    if map.grid != tribogear::maps::MapGrid::from_config(cfg, &pair) {
+        bail!("{} exists with other axes; {hint}", out.display());
+    }
+    let points = match shard {
+        Some((i, n)) => map.grid.shard_points(i, n),
+        None => (0..map.done.len()).collect(),
+    };
+    let missing = points.iter().filter(|&&p| map.done[p] == 0).count();
+    if missing > 0 {
+        bail!(
+            "{} exists, built for this configuration but with {missing} of {} points not \
+             solved (a shard or another build's output?); {hint}",
+            out.display(),
+            points.len()
+        );
+    }
+    eprintln!(
+        "{} is already this configuration's complete map ({} points): nothing to do",
+        out.display(),
+        points.len()
+    );
     Ok(Some(map))
 }
 
@@ -236,21 +442,36 @@ fn build(a: BuildArgs) -> Result<()> {
             None => p,
         }
     });
-    let Some(map) = build_map(&cfg, &out, a.threads, shard, a.stop_after)? else {
-        eprintln!(
-            "stopped early; checkpoint {} kept: run again to resume",
-            checkpoint_path(&out).display()
-        );
-        return Ok(());
+    if let Some(c) = &a.config.config {
+        refuse_input_as_output("--out", &out, &[c])?;
+    }
+    let existing = if a.force {
+        None
+    } else {
+        existing_target(&cfg, &out, shard)?
+    };
+    let map = match existing {
+        Some(m) => m,
+        None => {
+            let Some(map) = build_map(&cfg, &out, a.threads, shard, a.stop_after)? else {
+                eprintln!(
+                    "stopped early; checkpoint {} kept: run again to resume",
+                    checkpoint_path(&out).display()
+                );
+                return Ok(());
+            };
+            let done = map.done.iter().filter(|d| **d != 0).count();
+            eprintln!(
+                "wrote {}: {done}/{} points, {} failed, {:.1} s solving",
+                out.display(),
+                map.done.len(),
+                map.failures.len(),
+                map.provenance.build_wall_s
+            );
+            map
+        }
     };
     let failed = map.failures.len();
-    let done = map.done.iter().filter(|d| **d != 0).count();
-    eprintln!(
-        "wrote {}: {done}/{} points, {failed} failed, {:.1} s solving",
-        out.display(),
-        map.done.len(),
-        map.provenance.build_wall_s
-    );
     if failed > 0 {
         bail!("{failed} points failed; first: {}", map.failures[0].1);
     }
@@ -260,10 +481,11 @@ fn build(a: BuildArgs) -> Result<()> {
 fn merge(a: MergeArgs) -> Result<()> {
     let mut it = a.shards.iter();
     let first = it.next().expect("clap requires one");
-    let mut map =
-        ContactMap::read(first).with_context(|| format!("reading {}", first.display()))?;
+    let inputs: Vec<&Path> = a.shards.iter().map(PathBuf::as_path).collect();
+    refuse_input_as_output("--out", &a.out, &inputs)?;
+    let mut map = read_map(first)?;
     for p in it {
-        let other = ContactMap::read(p).with_context(|| format!("reading {}", p.display()))?;
+        let other = read_map(p)?;
         map.merge(&other)
             .with_context(|| format!("merging {}", p.display()))?;
     }
@@ -286,13 +508,25 @@ struct Info {
     points: usize,
     done: usize,
     failed: Vec<serde_json::Value>,
+    checksums: String,
     datasets: Vec<String>,
     solver_settings: serde_json::Value,
 }
 
 fn info(a: InfoArgs) -> Result<()> {
-    let map = ContactMap::read(&a.file)?;
-    let names = tribogear::io::h5::H5Reader::open(&a.file)?.dataset_names();
+    let map = read_map(&a.file)?;
+    let h5 = tribogear::io::h5::H5Reader::open(&a.file)?;
+    let names = h5.dataset_names();
+    let checksums = if h5
+        .attr_str("/", tribogear::maps::integrity::CHECKSUM_SCHEME_ATTR)
+        .is_err()
+    {
+        "absent (written before maps carried checksums)"
+    } else if super::globals().skip_map_checksums {
+        "present, not tested (--skip-map-checksums)"
+    } else {
+        "blake3 per dataset, all match"
+    };
     let g = &map.grid;
     let i = Info {
         file: a.file.display().to_string(),
@@ -314,6 +548,7 @@ fn info(a: InfoArgs) -> Result<()> {
                 serde_json::json!({"index": idx, "speed_rpm": g.speeds_rpm[s], "load_n": g.loads_n[l], "position_m": g.positions_m[p], "error": m})
             })
             .collect(),
+        checksums: checksums.into(),
         datasets: names,
         solver_settings: serde_json::from_str(&map.provenance.solver_settings).unwrap_or_default(),
     };
@@ -348,6 +583,7 @@ fn info(a: InfoArgs) -> Result<()> {
         for f in i.failed.iter().take(10) {
             println!("  failed: {f}");
         }
+        println!("  checksums: {}", i.checksums);
         println!("  datasets: {}", i.datasets.join(", "));
     }
     Ok(())
@@ -370,6 +606,9 @@ impl SplitMix {
 struct ErrStat {
     max_rel_err: f64,
     rms_rel_err: f64,
+    /// Samples whose map value, solver value or error is not finite (NaN): failures,
+    /// kept out of max and rms.
+    non_finite: usize,
     #[serde(skip)]
     sum_sq: f64,
     #[serde(skip)]
@@ -385,6 +624,11 @@ const REL_ERR_FLOOR: f64 = 0.02;
 impl ErrStat {
     fn add(&mut self, approx: f64, exact: f64, scale: f64) {
         let e = ((approx - exact) / exact.abs().max(REL_ERR_FLOOR * scale)).abs();
+        if !e.is_finite() {
+            // f64::max ignores NaN: counted here, or a NaN map would score "no error"
+            self.non_finite += 1;
+            return;
+        }
         self.max_rel_err = self.max_rel_err.max(e);
         self.sum_sq += e * e;
         self.n += 1;
@@ -397,7 +641,7 @@ fn verify(a: VerifyArgs) -> Result<()> {
     let path = a
         .maps
         .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg));
-    let map = ContactMap::read(&path).with_context(|| format!("reading {}", path.display()))?;
+    let map = read_map(&path)?;
     map.check_physics(&cfg, &path.display().to_string())?;
     let report = verify_map(&cfg, &map, a.samples, a.seed)?;
     if a.json {
@@ -406,10 +650,29 @@ fn verify(a: VerifyArgs) -> Result<()> {
         println!("maps verify {}: {} samples", path.display(), report.samples);
         for (k, v) in &report.quantities {
             println!(
-                "  {k:<12} max {:.3e}  rms {:.3e}",
-                v.max_rel_err, v.rms_rel_err
+                "  {k:<12} max {:.3e}  rms {:.3e}{}",
+                v.max_rel_err,
+                v.rms_rel_err,
+                if v.non_finite > 0 {
+                    format!("  {} NON-FINITE", v.non_finite)
+                } else {
+                    String::new()
+                }
             );
         }
+    }
+    let bad: Vec<String> = report
+        .quantities
+        .iter()
+        .filter(|(_, v)| v.non_finite > 0)
+        .map(|(k, v)| format!("{k} ({} of {})", v.non_finite, v.n + v.non_finite))
+        .collect();
+    if !bad.is_empty() {
+        bail!(
+            "maps verify {}: non-finite values or errors in {} (a NaN is a failure, not a zero error)",
+            path.display(),
+            bad.join(", ")
+        );
     }
     Ok(())
 }

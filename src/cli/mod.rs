@@ -23,6 +23,115 @@ use tribogear::config::Config;
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Open contact maps without testing their per-dataset checksums (faster on very large
+    /// maps; the finiteness and axis checks still run).
+    #[arg(long, global = true)]
+    skip_map_checksums: bool,
+    /// Largest recorded time series a run may allocate (GiB); a longer run is refused
+    /// before it starts, naming its size.
+    #[arg(
+        long,
+        global = true,
+        value_name = "GIB",
+        default_value_t = 2.0,
+        allow_negative_numbers = true
+    )]
+    memory_budget_gib: f64,
+}
+
+/// Options of the top-level command that every subcommand sees.
+#[derive(Debug, Clone, Copy)]
+struct Globals {
+    skip_map_checksums: bool,
+    memory_budget_bytes: f64,
+}
+
+static GLOBALS: std::sync::OnceLock<Globals> = std::sync::OnceLock::new();
+
+fn globals() -> Globals {
+    *GLOBALS.get_or_init(|| Globals {
+        skip_map_checksums: false,
+        memory_budget_bytes: 2.0 * GIB,
+    })
+}
+
+const GIB: f64 = (1u64 << 30) as f64;
+
+/// Read a contact map (checksums tested unless `--skip-map-checksums`), naming the file in
+/// the error.
+pub fn read_map(path: &Path) -> Result<tribogear::maps::ContactMap> {
+    tribogear::maps::ContactMap::read_with(path, !globals().skip_map_checksums)
+        .with_context(|| format!("reading map {}", path.display()))
+}
+
+/// `v` of the option `name` when it is a finite number > 0.
+pub fn positive(name: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        anyhow::bail!("{name} {v}: must be a finite number > 0")
+    }
+}
+
+/// Bytes the time loop records per step: time, six coordinates, DTE and mesh force (9 f64),
+/// tooth force, friction, film and position per pair slot (4 x [f64; 2]); see
+/// `tribogear::dynamics::run::Record`.
+const RECORD_BYTES_PER_STEP: f64 = (std::mem::size_of::<f64>() * (9 + 4 * 2)) as f64;
+
+/// Recorded steps of the window of `cfg` (the time loop's rounding aside).
+pub fn recorded_steps(cfg: &Config) -> f64 {
+    cfg.simulation.revolutions
+        * f64::from(cfg.gear.teeth_pinion)
+        * cfg.simulation.steps_per_mesh as f64
+}
+
+/// Refuse a run that would record `steps` steps in each of `windows` windows (2 in check
+/// mode) when that exceeds the memory budget (`--memory-budget-gib`): before anything is
+/// allocated, naming the size.
+pub fn check_memory_budget(steps: f64, windows: f64) -> Result<()> {
+    let bytes = windows * steps * RECORD_BYTES_PER_STEP;
+    let budget = globals().memory_budget_bytes;
+    if !(bytes <= budget) {
+        anyhow::bail!(
+            "the run would record {steps:.3e} steps{}, {:.2} GiB, more than the memory budget \
+             of {:.2} GiB: shorten it (--revolutions, --duration, --cycles) or raise \
+             --memory-budget-gib",
+            if windows > 1.0 {
+                format!(" in each of {windows} windows")
+            } else {
+                String::new()
+            },
+            bytes / GIB,
+            budget / GIB
+        );
+    }
+    Ok(())
+}
+
+/// Refuse to write `out` when it is one of the command's `inputs` (the same file by
+/// another spelling included): the input would be destroyed.
+pub fn refuse_input_as_output(option: &str, out: &Path, inputs: &[&Path]) -> Result<()> {
+    fn key(p: &Path) -> PathBuf {
+        if let Ok(c) = p.canonicalize() {
+            return c;
+        }
+        // not there yet: its directory resolved, its name as given
+        let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+        let dir = parent
+            .map(|d| d.canonicalize().unwrap_or_else(|_| d.to_path_buf()))
+            .unwrap_or_else(|| std::env::current_dir().unwrap_or_default());
+        dir.join(p.file_name().unwrap_or_default())
+    }
+    let k = key(out);
+    if let Some(i) = inputs.iter().find(|i| key(i) == k) {
+        anyhow::bail!(
+            "{option} {} is also an input of this command ({}): refusing to overwrite it; \
+             choose another output file",
+            out.display(),
+            i.display()
+        );
+    }
+    Ok(())
 }
 
 #[derive(Debug, Subcommand)]
@@ -54,6 +163,11 @@ enum Command {
 /// Parse the command line and run.
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
+    positive("--memory-budget-gib", cli.memory_budget_gib)?;
+    let _ = GLOBALS.set(Globals {
+        skip_map_checksums: cli.skip_map_checksums,
+        memory_budget_bytes: cli.memory_budget_gib * GIB,
+    });
     match cli.command {
         Command::Stiffness(a) => stiffness::run(a),
         Command::Ehl(a) => ehl::run(a),
@@ -67,6 +181,24 @@ pub fn run() -> Result<()> {
         Command::Reproduce(a) => reproduce::run(a),
     }
 }
+
+/// A command stopped by a signal after saving its work: `main` prints the message and
+/// exits with the conventional status 128 + signal.
+#[derive(Debug)]
+pub struct Interrupted {
+    /// Signal number (SIGINT 2, SIGTERM 15).
+    pub signal: i32,
+    /// What was kept, and how to go on.
+    pub message: String,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Interrupted {}
 
 /// Load the configuration file, or the built-in paper case when none is given.
 pub fn load_config(path: Option<&Path>) -> Result<Config> {

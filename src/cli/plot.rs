@@ -6,7 +6,6 @@ use super::load_config;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use tribogear::io::h5::H5Reader;
-use tribogear::maps::ContactMap;
 use tribogear::plot::{self, figures, SimRecord};
 
 #[derive(Debug, clap::Subcommand)]
@@ -39,6 +38,7 @@ pub struct OutArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct TimeseriesArgs {
     /// Outputs of `tribogear simulate --out` (one curve each).
     #[arg(required = true, num_args = 1..)]
@@ -57,6 +57,7 @@ pub struct TimeseriesArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct SpectrumArgs {
     /// Output of `tribogear simulate --out`.
     file: PathBuf,
@@ -80,6 +81,7 @@ pub struct SpectrumArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct StiffnessArgs {
     #[command(flatten)]
     config: super::ConfigArg,
@@ -98,6 +100,7 @@ pub struct StiffnessArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct FilmArgs {
     /// Contact map: film and friction along the path under static load sharing.
     #[arg(long, value_name = "MAP.h5", conflicts_with = "runs")]
@@ -131,6 +134,7 @@ pub struct IndicatorsArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct OverlayArgs {
     /// A check-mode output (groups surrogate/ and coupled/), or two simulate outputs.
     #[arg(required = true, num_args = 1..=2)]
@@ -148,7 +152,32 @@ pub struct OverlayArgs {
     out: OutArgs,
 }
 
+/// The files a plot command reads and the `--out` it was given.
+fn inputs_and_out(c: &Command) -> (Vec<PathBuf>, &Path) {
+    match c {
+        Command::Timeseries(a) => (a.files.clone(), &a.out.out),
+        Command::Spectrum(a) => (vec![a.file.clone()], &a.out.out),
+        Command::Stiffness(a) => (a.config.config.iter().cloned().collect(), &a.out.out),
+        Command::Film(a) => (
+            a.maps
+                .iter()
+                .chain(&a.runs)
+                .chain(&a.config)
+                .cloned()
+                .collect(),
+            &a.out.out,
+        ),
+        Command::Indicators(a) => (vec![a.file.clone()], &a.out.out),
+        Command::Overlay(a) => (a.files.clone(), &a.out.out),
+    }
+}
+
 pub fn run(c: Command) -> Result<()> {
+    let (inputs, out) = inputs_and_out(&c);
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    for (p, _) in plot::outputs_for(out)? {
+        super::refuse_input_as_output("--out", &p, &inputs)?;
+    }
     let (fig, out) = match c {
         Command::Timeseries(a) => {
             let recs = a
@@ -207,8 +236,7 @@ pub fn run(c: Command) -> Result<()> {
         }
         Command::Film(a) => {
             let fig = if let Some(mp) = &a.maps {
-                let map = ContactMap::read(mp)
-                    .with_context(|| format!("reading the contact map {}", mp.display()))?;
+                let map = super::read_map(mp)?;
                 let cfg = match &a.config {
                     Some(p) => load_config(Some(p))?,
                     None => tribogear::config::Config::from_toml_str(

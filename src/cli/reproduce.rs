@@ -21,6 +21,7 @@ use tribogear::plot::{self, data::read_sweep_csv, figures, SimRecord};
 use tribogear::stiffness::mesh::MeshStiffness;
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,
@@ -173,6 +174,17 @@ pub fn run(a: Args) -> Result<()> {
     let mut cracks = a.cracks.clone();
     cracks.sort_by(f64::total_cmp);
     let worst = *cracks.last().expect("non-empty");
+    if !(a.check_cycles.is_finite() && a.check_cycles >= 0.0) {
+        bail!(
+            "--check-cycles {}: must be a finite number >= 0 (0 skips the check)",
+            a.check_cycles
+        );
+    }
+    // the sweep's cases run in parallel, each with its record
+    super::check_memory_budget(
+        super::recorded_steps(&cfg),
+        rayon::current_num_threads().min(2 * cracks.len()) as f64,
+    )?;
     let (map, map_path) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
     let out = &a.out;
     for d in ["data", "figures"] {

@@ -1,8 +1,10 @@
 //! `tribogear simulate`: the fast stage. With no arguments: the paper's case (tdc, 70 %
 //! crack, 2400 rpm), building the default map first if it is missing.
 
-use super::maps::load_or_build_map;
-use super::{load_config, ConfigArg};
+use super::maps::{default_map_path, load_or_build_map};
+use super::{
+    check_memory_budget, load_config, positive, recorded_steps, refuse_input_as_output, ConfigArg,
+};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -12,6 +14,7 @@ use tribogear::dynamics::case::simulate;
 use tribogear::io::output::{simulation_csv, write_simulation_h5, Summary};
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,
@@ -96,13 +99,33 @@ pub fn run(a: Args) -> Result<()> {
         cfg.operating.pinion_torque_n_m = x;
     }
     if let Some(x) = a.revolutions {
-        cfg.simulation.revolutions = x;
+        cfg.simulation.revolutions = positive("--revolutions", x)?;
     }
     if let Some(d) = a.duration {
-        cfg.simulation.revolutions = d * cfg.operating.pinion_speed_rpm / 60.0;
+        cfg.simulation.revolutions =
+            positive("--duration", d)? * cfg.operating.pinion_speed_rpm / 60.0;
     }
     cfg.validate().context("command-line options")?;
+    check_memory_budget(recorded_steps(&cfg), 1.0)?;
     let model = cfg.simulation.model;
+    let map_path = (model != ContactModel::Hertz).then(|| {
+        a.maps
+            .clone()
+            .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg))
+    });
+    let inputs: Vec<&std::path::Path> = a
+        .config
+        .config
+        .iter()
+        .chain(map_path.iter())
+        .map(PathBuf::as_path)
+        .collect();
+    if let Some(p) = &a.out {
+        refuse_input_as_output("--out", p, &inputs)?;
+    }
+    if let Some(p) = &a.csv {
+        refuse_input_as_output("--csv", p, &inputs)?;
+    }
     let map = if model == ContactModel::Hertz {
         None
     } else {
@@ -122,6 +145,10 @@ pub fn run(a: Args) -> Result<()> {
     let sim = simulate(&cfg, map.as_ref().map(|m| &m.0), |done, total| {
         pb.set_length(total);
         pb.set_position(done);
+    })
+    .with_context(|| match &map {
+        Some((_, p)) => format!("simulating model {model:?} over the map {}", p.display()),
+        None => format!("simulating model {model:?}"),
     })?;
     pb.finish_and_clear();
     let map_hash = map

@@ -11,6 +11,7 @@ use tribogear::config::Config;
 use tribogear::io::h5::H5Reader;
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Output file of `tribogear simulate --out`.
     file: PathBuf,
@@ -41,6 +42,9 @@ struct Report {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    if let Some(p) = &a.out {
+        super::refuse_input_as_output("--out", p, &[&a.file])?;
+    }
     let r = H5Reader::open(&a.file)?;
     if r.attr_str("/", "format").unwrap_or_default() != "tribogear simulation" {
         bail!("{} is not a tribogear simulation output", a.file.display());

@@ -10,6 +10,7 @@ use tribogear::provenance::Provenance;
 use tribogear::stiffness::mesh::{MeshStiffness, Stats};
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,

@@ -13,6 +13,7 @@ use tribogear::dynamics::case::simulate;
 use tribogear::io::output::Summary;
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,
@@ -162,6 +163,19 @@ fn emit(rows: &[Row], a: &Args) -> Result<()> {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    if let Some(out) = &a.out {
+        let inputs: Vec<&std::path::Path> = a
+            .merge
+            .iter()
+            .chain(a.config.config.iter())
+            .chain(a.maps.iter())
+            .map(PathBuf::as_path)
+            .collect();
+        super::refuse_input_as_output("--out", out, &inputs)?;
+    }
+    if let Some(r) = a.revolutions {
+        super::positive("--revolutions", r)?;
+    }
     if !a.merge.is_empty() {
         let mut rows = Vec::new();
         for p in &a.merge {
@@ -207,6 +221,15 @@ pub fn run(a: Args) -> Result<()> {
         }
         cases.retain(|c| c.0 % n == i - 1);
     }
+    // the cases run in parallel, each with its record
+    let mut longest = cfg.clone();
+    if let Some(r) = a.revolutions {
+        longest.simulation.revolutions = r;
+    }
+    super::check_memory_budget(
+        super::recorded_steps(&longest),
+        rayon::current_num_threads().min(cases.len()) as f64,
+    )?;
     let needs_map = models.iter().any(|m| *m != ContactModel::Hertz);
     let map = if needs_map {
         let (m, _) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;

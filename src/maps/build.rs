@@ -187,8 +187,27 @@ pub fn solve_points<F>(solver: &PointSolver, grid: &MapGrid, indices: &[usize], 
 where
     F: Fn(PointResult) + Sync,
 {
+    solve_points_until(solver, grid, indices, &|| false, sink);
+}
+
+/// As [`solve_points`], but no new point is started once `stop()` returns true (an
+/// interrupted build): the points already being solved still reach `sink`, the rest are
+/// skipped.
+pub fn solve_points_until<F>(
+    solver: &PointSolver,
+    grid: &MapGrid,
+    indices: &[usize],
+    stop: &(dyn Fn() -> bool + Sync),
+    sink: F,
+) where
+    F: Fn(PointResult) + Sync,
+{
     indices.par_iter().for_each_init(
         || solver.workspace(),
-        |ws, &i| sink(solve_point(solver, ws, grid, i)),
+        |ws, &i| {
+            if !stop() {
+                sink(solve_point(solver, ws, grid, i));
+            }
+        },
     );
 }

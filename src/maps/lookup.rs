@@ -130,8 +130,7 @@ impl MapLookup {
         let (i0, i1, w) = if sp.len() == 1 || !lubricated {
             let ok = (speed_rpm - sp[0]).abs() <= 1e-9 * sp[0];
             if lubricated && !ok {
-                return Err(MapError::OutOfRange {
-                    quantity: "pinion speed (rpm)",
+                return Err(MapError::SpeedOutOfRange {
                     value: speed_rpm,
                     min: sp[0],
                     max: sp[0],
@@ -139,9 +138,8 @@ impl MapLookup {
             }
             (0, 0, 0.0)
         } else {
-            if speed_rpm < sp[0] || speed_rpm > sp[sp.len() - 1] {
-                return Err(MapError::OutOfRange {
-                    quantity: "pinion speed (rpm)",
+            if !(speed_rpm >= sp[0] && speed_rpm <= sp[sp.len() - 1]) {
+                return Err(MapError::SpeedOutOfRange {
                     value: speed_rpm,
                     min: sp[0],
                     max: sp[sp.len() - 1],

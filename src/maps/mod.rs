@@ -13,6 +13,7 @@
 
 pub mod build;
 pub mod grid;
+pub mod integrity;
 pub mod lookup;
 pub mod store;
 

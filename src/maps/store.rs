@@ -7,6 +7,10 @@
 
 use super::build::PointResult;
 use super::grid::MapGrid;
+use super::integrity::{
+    self, checksum_f64, checksum_i64, checksum_u8, CHECKSUM_ATTR, CHECKSUM_SCHEME,
+    CHECKSUM_SCHEME_ATTR,
+};
 use crate::config::Config;
 use crate::geometry::GearPair;
 use crate::io::h5::{H5Error, H5Reader, H5Writer};
@@ -67,6 +71,50 @@ pub enum MapError {
         /// Axis start.
         min: f64,
         /// Axis end.
+        max: f64,
+    },
+    /// A map that opens but holds values that cannot be used (not finite where solved,
+    /// axes not increasing, inconsistent lengths).
+    #[error("map {path}: dataset `{dataset}`{index} {problem}")]
+    Invalid {
+        /// File.
+        path: String,
+        /// Dataset concerned.
+        dataset: String,
+        /// " at index I" (first bad flat index, row-major), or empty.
+        index: String,
+        /// What is wrong, with the value.
+        problem: String,
+    },
+    /// A dataset whose bytes do not match the checksum stored when the map was written.
+    #[error(
+        "map {path}: dataset `{dataset}` does not match its checksum (stored blake3 {stored}, \
+         computed {computed}): the file was damaged or edited after it was written (the \
+         checksum covers the whole dataset, so no index can be named); rebuild the map, or \
+         open it anyway with --skip-map-checksums"
+    )]
+    Checksum {
+        /// File.
+        path: String,
+        /// Dataset concerned.
+        dataset: String,
+        /// Checksum stored in the file.
+        stored: String,
+        /// Checksum of the data read.
+        computed: String,
+    },
+    /// The pinion speed is not one the map holds (clamping never applies to speed).
+    #[error(
+        "pinion speed {value} rpm is outside the map's speeds [{min}, {max}] rpm \
+         (maps.speeds_rpm; maps.clamp applies to load and position only): build a map whose \
+         speeds cover it"
+    )]
+    SpeedOutOfRange {
+        /// Requested speed (rpm).
+        value: f64,
+        /// Lowest map speed (rpm).
+        min: f64,
+        /// Highest map speed (rpm).
         max: f64,
     },
     /// Structural stiffness evaluation failed.
@@ -304,51 +352,46 @@ impl ContactMap {
     pub fn insert(&mut self, r: &PointResult) {
         let i = r.index;
         self.done[i] = 1;
-        match &r.lubricated {
-            Ok(p) => {
-                let vals = [
-                    p.h0_m,
-                    p.compliance_m_per_n,
-                    p.h_c_m,
-                    p.h_min_m,
-                    p.h_c_upper_m,
-                    p.mu,
-                    p.p_max_pa,
-                    p.squeeze_damping_n_s_per_m,
-                    p.dynamic_compliance_m_per_n,
-                    p.residual_p,
-                    p.residual_w,
-                    p.iterations as f64,
-                ];
-                for (f, v) in self.tdc.iter_mut().zip(vals) {
-                    f[i] = v;
-                }
-                self.tdc_ok[i] = 1;
-            }
-            Err(m) => {
-                self.tdc_ok[i] = 0;
-                self.failures.push((i, format!("lubricated: {m}")));
-            }
-        }
+        let lubricated = r.lubricated.as_ref().map(|p| {
+            [
+                p.h0_m,
+                p.compliance_m_per_n,
+                p.h_c_m,
+                p.h_min_m,
+                p.h_c_upper_m,
+                p.mu,
+                p.p_max_pa,
+                p.squeeze_damping_n_s_per_m,
+                p.dynamic_compliance_m_per_n,
+                p.residual_p,
+                p.residual_w,
+                p.iterations as f64,
+            ]
+        });
+        let slot = Slot {
+            fields: &mut self.tdc,
+            names: &TDC_FIELDS,
+            ok: &mut self.tdc_ok,
+            failures: &mut self.failures,
+            kind: "lubricated",
+        };
+        slot.record(i, i, lubricated);
         if let Some(d) = &r.dry {
             let (_, j, k) = self.grid.unflat(i);
             let di = j * self.grid.positions_m.len() + k;
-            match d {
-                Ok(p) => {
-                    for (f, v) in
-                        self.ddc
-                            .iter_mut()
-                            .zip([p.h0_m, p.compliance_m_per_n, p.p_max_pa])
-                    {
-                        f[di] = v;
-                    }
-                    self.ddc_ok[di] = 1;
-                }
-                Err(m) => {
-                    self.ddc_ok[di] = 0;
-                    self.failures.push((i, format!("dry: {m}")));
-                }
-            }
+            let slot = Slot {
+                fields: &mut self.ddc,
+                names: &DDC_FIELDS,
+                ok: &mut self.ddc_ok,
+                failures: &mut self.failures,
+                kind: "dry",
+            };
+            slot.record(
+                i,
+                di,
+                d.as_ref()
+                    .map(|p| [p.h0_m, p.compliance_m_per_n, p.p_max_pa]),
+            );
         }
     }
 
@@ -477,7 +520,8 @@ impl ContactMap {
         (dry, lub)
     }
 
-    /// Write to `path` atomically (temporary name, then rename).
+    /// Write to `path` atomically (temporary name, then rename). Every dataset carries its
+    /// blake3 checksum (attribute [`CHECKSUM_ATTR`]), tested when the map is read.
     pub fn write(&self, path: &Path) -> Result<(), MapError> {
         let g = &self.grid;
         let (ns, nl, np, nc) = (
@@ -486,51 +530,62 @@ impl ContactMap {
             g.positions_m.len(),
             g.cracks.len(),
         );
-        let mut w = H5Writer::new();
+        let mut w = Summed(H5Writer::new());
         let p = &self.provenance;
-        w.attr_str("/", "format", "tribogear contact map")?;
-        w.attr_i64("/", "schema_version", SCHEMA_VERSION)?;
-        w.attr_str("/", "program", &p.program)?;
-        w.attr_str("/", "git_commit", &p.git_commit)?;
-        w.attr_str("/", "config_toml", &p.config_toml)?;
-        w.attr_str("/", "physics_hash", &p.physics_hash)?;
-        w.attr_str("/", "physics_toml", &p.physics_toml)?;
-        w.attr_str("/", "solver_settings", &p.solver_settings)?;
-        w.attr_i64("/", "created_unix_s", p.created_unix_s)?;
-        w.attr_f64("/", "build_wall_s", p.build_wall_s)?;
-        w.attr_str("/", "axis_order_contact", "speed, load, position")?;
-        w.attr_str("/", "axis_order_dry", "load, position")?;
-        w.dataset_f64("axes/speed_rpm", &g.speeds_rpm, &[ns], "rpm")?;
-        w.dataset_f64("axes/load", &g.loads_n, &[nl], "N")?;
-        w.dataset_f64("axes/position", &g.positions_m, &[np], "m")?;
-        w.dataset_f64("axes/crack", &g.cracks, &[nc], "1")?;
+        let a = &mut w.0;
+        a.attr_str("/", "format", "tribogear contact map")?;
+        a.attr_i64("/", "schema_version", SCHEMA_VERSION)?;
+        a.attr_str("/", "program", &p.program)?;
+        a.attr_str("/", "git_commit", &p.git_commit)?;
+        a.attr_str("/", "config_toml", &p.config_toml)?;
+        a.attr_str("/", "physics_hash", &p.physics_hash)?;
+        a.attr_str("/", "physics_toml", &p.physics_toml)?;
+        a.attr_str("/", "solver_settings", &p.solver_settings)?;
+        a.attr_i64("/", "created_unix_s", p.created_unix_s)?;
+        a.attr_f64("/", "build_wall_s", p.build_wall_s)?;
+        a.attr_str("/", "axis_order_contact", "speed, load, position")?;
+        a.attr_str("/", "axis_order_dry", "load, position")?;
+        a.attr_str("/", CHECKSUM_SCHEME_ATTR, CHECKSUM_SCHEME)?;
+        w.f64("axes/speed_rpm", &g.speeds_rpm, &[ns], "rpm")?;
+        w.f64("axes/load", &g.loads_n, &[nl], "N")?;
+        w.f64("axes/position", &g.positions_m, &[np], "m")?;
+        w.f64("axes/crack", &g.cracks, &[nc], "1")?;
         for ((name, units), data) in TDC_FIELDS.iter().zip(&self.tdc) {
-            w.dataset_f64(&format!("tdc/{name}"), data, &[ns, nl, np], units)?;
+            w.f64(&format!("tdc/{name}"), data, &[ns, nl, np], units)?;
         }
         let k_c: Vec<f64> = self.tdc[1].iter().map(|c| 1.0 / c).collect();
-        w.dataset_f64("tdc/k_c", &k_c, &[ns, nl, np], "N/m")?;
-        w.dataset_u8("tdc/ok", &self.tdc_ok, &[ns, nl, np], "1")?;
+        w.f64("tdc/k_c", &k_c, &[ns, nl, np], "N/m")?;
+        w.u8("tdc/ok", &self.tdc_ok, &[ns, nl, np])?;
         for ((name, units), data) in DDC_FIELDS.iter().zip(&self.ddc) {
-            w.dataset_f64(&format!("ddc/{name}"), data, &[nl, np], units)?;
+            w.f64(&format!("ddc/{name}"), data, &[nl, np], units)?;
         }
         let k_c: Vec<f64> = self.ddc[1].iter().map(|c| 1.0 / c).collect();
-        w.dataset_f64("ddc/k_c", &k_c, &[nl, np], "N/m")?;
-        w.dataset_u8("ddc/ok", &self.ddc_ok, &[nl, np], "1")?;
-        w.dataset_u8("done", &self.done, &[ns, nl, np], "1")?;
-        w.dataset_f64("structure/k_li", &self.k_li, &[nc, np], "N/m")?;
+        w.f64("ddc/k_c", &k_c, &[nl, np], "N/m")?;
+        w.u8("ddc/ok", &self.ddc_ok, &[nl, np])?;
+        w.u8("done", &self.done, &[ns, nl, np])?;
+        w.f64("structure/k_li", &self.k_li, &[nc, np], "N/m")?;
         let (ke_dry, ke_lub) = self.equivalent_stiffness();
-        w.dataset_f64("ddc/k_e", &ke_dry, &[nc, nl, np], "N/m")?;
-        w.dataset_f64("tdc/k_e", &ke_lub, &[ns, nc, nl, np], "N/m")?;
+        w.f64("ddc/k_e", &ke_dry, &[nc, nl, np], "N/m")?;
+        w.f64("tdc/k_e", &ke_lub, &[ns, nc, nl, np], "N/m")?;
         let idx: Vec<i64> = self.failures.iter().map(|f| f.0 as i64).collect();
-        w.dataset_i64("failures/index", &idx, &[idx.len()], "1")?;
+        w.0.dataset_i64("failures/index", &idx, &[idx.len()], "1")?;
+        w.0.attr_str("failures/index", CHECKSUM_ATTR, &checksum_i64(&idx))?;
         let msgs: Vec<String> = self.failures.iter().map(|f| f.1.clone()).collect();
-        w.attr_str("failures/index", "messages", &msgs.join("\n"))?;
-        w.write_atomic(path)?;
+        w.0.attr_str("failures/index", "messages", &msgs.join("\n"))?;
+        w.0.write_atomic(path)?;
         Ok(())
     }
 
-    /// Read from `path`, checking format and schema.
+    /// Read from `path`, checking format, schema, every dataset's checksum and the map's
+    /// contents ([`integrity::validate`]).
     pub fn read(path: &Path) -> Result<Self, MapError> {
+        Self::read_with(path, true)
+    }
+
+    /// As [`ContactMap::read`]; `verify_checksums = false` skips the checksum test (the
+    /// structural and finiteness checks always run). Maps written before checksums existed
+    /// are read without it.
+    pub fn read_with(path: &Path, verify_checksums: bool) -> Result<Self, MapError> {
         let r = H5Reader::open(path)?;
         let name = path.display().to_string();
         let format = r.attr_str("/", "format").unwrap_or_default();
@@ -542,54 +597,97 @@ impl ContactMap {
                 found: format!("format '{format}', schema {schema}"),
             });
         }
-        let axis = |p: &str| r.dataset_f64(p).map(|d| d.0);
-        let grid = MapGrid {
-            speeds_rpm: axis("axes/speed_rpm")?,
-            loads_n: axis("axes/load")?,
-            positions_m: axis("axes/position")?,
-            cracks: axis("axes/crack")?,
-        };
-        let n = grid.contact_points();
-        let nd = grid.loads_n.len() * grid.positions_m.len();
-        let sized = |v: Vec<f64>, len: usize, what: &str| -> Result<Vec<f64>, MapError> {
-            if v.len() == len {
-                Ok(v)
+        let verify = verify_checksums && r.attr_str("/", CHECKSUM_SCHEME_ATTR).is_ok();
+        let check = |ds: &str, computed: String| -> Result<(), MapError> {
+            if !verify {
+                return Ok(());
+            }
+            let stored = r
+                .attr_str(ds, CHECKSUM_ATTR)
+                .unwrap_or_else(|_| "(none)".into());
+            if stored == computed {
+                Ok(())
             } else {
-                Err(MapError::Schema {
+                Err(MapError::Checksum {
                     path: name.clone(),
-                    expected: SCHEMA_VERSION,
-                    found: format!("{what} has {} values, expected {len}", v.len()),
+                    dataset: ds.to_string(),
+                    stored,
+                    computed,
                 })
             }
         };
+        let shaped = |ds: &str, shape: &[usize], expected: &[usize]| -> Result<(), MapError> {
+            if shape == expected {
+                Ok(())
+            } else {
+                Err(MapError::Invalid {
+                    path: name.clone(),
+                    dataset: ds.to_string(),
+                    index: String::new(),
+                    problem: format!("has shape {shape:?}, the axes need {expected:?}"),
+                })
+            }
+        };
+        let f64_at = |ds: &str, expected: Option<&[usize]>| -> Result<Vec<f64>, MapError> {
+            let (v, shape) = r.dataset_f64(ds)?;
+            if let Some(e) = expected {
+                shaped(ds, &shape, e)?;
+            } else if shape.len() != 1 {
+                shaped(ds, &shape, &[v.len()])?;
+            }
+            check(ds, checksum_f64(&v))?;
+            Ok(v)
+        };
+        let u8_at = |ds: &str, expected: &[usize]| -> Result<Vec<u8>, MapError> {
+            let (v, shape) = r.dataset_u8(ds)?;
+            shaped(ds, &shape, expected)?;
+            check(ds, checksum_u8(&v))?;
+            Ok(v)
+        };
+        let grid = MapGrid {
+            speeds_rpm: f64_at("axes/speed_rpm", None)?,
+            loads_n: f64_at("axes/load", None)?,
+            positions_m: f64_at("axes/position", None)?,
+            cracks: f64_at("axes/crack", None)?,
+        };
+        let (ns, nl, np, nc) = (
+            grid.speeds_rpm.len(),
+            grid.loads_n.len(),
+            grid.positions_m.len(),
+            grid.cracks.len(),
+        );
+        let (contact, dry) = ([ns, nl, np], [nl, np]);
         let mut tdc = Vec::new();
         for (f, _) in TDC_FIELDS {
-            tdc.push(sized(r.dataset_f64(&format!("tdc/{f}"))?.0, n, f)?);
+            tdc.push(f64_at(&format!("tdc/{f}"), Some(&contact))?);
         }
         let mut ddc = Vec::new();
         for (f, _) in DDC_FIELDS {
-            ddc.push(sized(r.dataset_f64(&format!("ddc/{f}"))?.0, nd, f)?);
+            ddc.push(f64_at(&format!("ddc/{f}"), Some(&dry))?);
+        }
+        if verify {
+            // derived datasets (for other readers of the file): checksums only
+            f64_at("tdc/k_c", Some(&contact))?;
+            f64_at("ddc/k_c", Some(&dry))?;
+            f64_at("ddc/k_e", Some(&[nc, nl, np]))?;
+            f64_at("tdc/k_e", Some(&[ns, nc, nl, np]))?;
         }
         let idx = r.dataset_i64("failures/index")?.0;
+        check("failures/index", checksum_i64(&idx))?;
         let msgs = r.attr_str("failures/index", "messages")?;
         let failures = idx
             .iter()
             .zip(msgs.split('\n'))
-            .map(|(i, m)| (*i as usize, m.to_string()))
+            .map(|(i, m)| (usize::try_from(*i).unwrap_or(usize::MAX), m.to_string()))
             .collect();
-        let k_li = sized(
-            r.dataset_f64("structure/k_li")?.0,
-            grid.cracks.len() * grid.positions_m.len(),
-            "k_li",
-        )?;
-        Ok(Self {
+        let map = Self {
             tdc,
-            tdc_ok: r.dataset_u8("tdc/ok")?.0,
+            tdc_ok: u8_at("tdc/ok", &contact)?,
             ddc,
-            ddc_ok: r.dataset_u8("ddc/ok")?.0,
-            done: r.dataset_u8("done")?.0,
+            ddc_ok: u8_at("ddc/ok", &dry)?,
+            done: u8_at("done", &contact)?,
             failures,
-            k_li,
+            k_li: f64_at("structure/k_li", Some(&[nc, np]))?,
             provenance: MapProvenance {
                 program: r.attr_str("/", "program")?,
                 git_commit: r.attr_str("/", "git_commit")?,
@@ -601,6 +699,58 @@ impl ContactMap {
                 build_wall_s: r.attr_f64("/", "build_wall_s")?,
             },
             grid,
-        })
+        };
+        integrity::validate(&map, &name)?;
+        Ok(map)
+    }
+}
+
+/// The datasets of one contact kind (lubricated or dry) that [`ContactMap::insert`] fills.
+struct Slot<'a> {
+    fields: &'a mut [Vec<f64>],
+    names: &'a [(&'a str, &'a str)],
+    ok: &'a mut [u8],
+    failures: &'a mut Vec<(usize, String)>,
+    kind: &'static str,
+}
+
+impl Slot<'_> {
+    /// Store the solution `vals` of point `i` at `at`, or record the failure: the solver's
+    /// error, or a value that is not finite (a failed point, never a solved one).
+    fn record<const N: usize>(self, i: usize, at: usize, vals: Result<[f64; N], &String>) {
+        let kind = self.kind;
+        let vals = vals.map_err(|m| format!("{kind}: {m}")).and_then(|v| {
+            match v.iter().position(|x| !x.is_finite()) {
+                Some(q) => Err(format!("{kind}: non-finite {} = {}", self.names[q].0, v[q])),
+                None => Ok(v),
+            }
+        });
+        match vals {
+            Ok(v) => {
+                for (f, x) in self.fields.iter_mut().zip(v) {
+                    f[at] = x;
+                }
+                self.ok[at] = 1;
+            }
+            Err(m) => {
+                self.ok[at] = 0;
+                self.failures.push((i, m));
+            }
+        }
+    }
+}
+
+/// An [`H5Writer`] whose dataset writes also store the dataset's checksum.
+struct Summed(H5Writer);
+
+impl Summed {
+    fn f64(&mut self, ds: &str, v: &[f64], shape: &[usize], units: &str) -> Result<(), H5Error> {
+        self.0.dataset_f64(ds, v, shape, units)?;
+        self.0.attr_str(ds, CHECKSUM_ATTR, &checksum_f64(v))
+    }
+
+    fn u8(&mut self, ds: &str, v: &[u8], shape: &[usize]) -> Result<(), H5Error> {
+        self.0.dataset_u8(ds, v, shape, "1")?;
+        self.0.attr_str(ds, CHECKSUM_ATTR, &checksum_u8(v))
     }
 }

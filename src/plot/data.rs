@@ -80,6 +80,11 @@ impl SimRecord {
             )));
         }
         let (t, _) = r.dataset_f64(&t_name)?;
+        if t.is_empty() {
+            return Err(PlotError::Data(format!(
+                "{source}: the record holds no samples (`t` is empty)"
+            )));
+        }
         let mut signals = BTreeMap::new();
         for name in r.dataset_names() {
             let Some(short) = name.strip_prefix(&prefix) else {
