@@ -366,7 +366,7 @@ impl Check<'_> {
         }
         for (i, &x) in v.iter().enumerate() {
             self.real(&format!("{key}[{i}]"), x, range, unit);
-            if i > 0 && !(x > v[i - 1]) {
+            if i > 0 && x.is_finite() && v[i - 1].is_finite() && x <= v[i - 1] {
                 self.errors.push(ConfigError::OutOfRange {
                     key: format!("{key}[{i}]"),
                     value: format!("{x}"),

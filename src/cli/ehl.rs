@@ -87,7 +87,7 @@ const MU_PLAUSIBLE_MAX: f64 = 1.0;
 /// Warnings about the results of one solve.
 fn warnings(mu: f64) -> Vec<String> {
     let mut w = Vec::new();
-    if !(mu.abs() <= MU_PLAUSIBLE_MAX) {
+    if mu.is_nan() || mu.abs() > MU_PLAUSIBLE_MAX {
         w.push(format!(
             "implausible friction coefficient mu = {mu:e} (|mu| > {MU_PLAUSIBLE_MAX}): a \
              Newtonian film (no limiting shear stress, e.g. --newtonian with --barus) shears \

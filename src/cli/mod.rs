@@ -91,7 +91,7 @@ pub fn recorded_steps(cfg: &Config) -> f64 {
 pub fn check_memory_budget(steps: f64, windows: f64) -> Result<()> {
     let bytes = windows * steps * RECORD_BYTES_PER_STEP;
     let budget = globals().memory_budget_bytes;
-    if !(bytes <= budget) {
+    if bytes.is_nan() || bytes > budget {
         anyhow::bail!(
             "the run would record {steps:.3e} steps{}, {:.2} GiB, more than the memory budget \
              of {:.2} GiB: shorten it (--revolutions, --duration, --cycles) or raise \
