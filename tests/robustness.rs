@@ -528,7 +528,7 @@ fn sigint_and_sigterm_write_a_checkpoint_and_say_what_is_kept() {
             .stderr(std::process::Stdio::piped())
             .spawn()
             .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(2500));
+        std::thread::sleep(std::time::Duration::from_millis(4000));
         let before = if ckpt.exists() { points_done(&ckpt) } else { 0 };
         let k = std::process::Command::new("kill")
             .args([name, &child.id().to_string()])
@@ -580,6 +580,34 @@ fn a_stranded_temporary_file_is_adopted_and_removed() {
     ]);
     assert!(err.contains("ignoring"), "{err}");
     assert!(!dir.path().join("n.h5.ckpt.4194999.tmp").exists());
+}
+
+#[test]
+fn a_stranded_output_temporary_file_is_removed_by_the_next_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = map_file(dir.path(), "m.h5");
+    let run_file = dir.path().join("run.h5");
+    // `simulate --out` killed during its write (a dead pid), and one of a live writer
+    let dead = dir.path().join("run.h5.4194999.tmp");
+    let live = dir
+        .path()
+        .join(format!("run.h5.{}.tmp", std::process::id()));
+    std::fs::write(&dead, b"partial").unwrap();
+    std::fs::write(&live, b"being written").unwrap();
+    run(&[
+        "simulate",
+        "--config",
+        TINY,
+        "--maps",
+        s(&p),
+        "--out",
+        s(&run_file),
+    ]);
+    assert!(
+        run_file.exists() && !dead.exists(),
+        "the stale file is gone"
+    );
+    assert!(live.exists(), "a running writer's file is left alone");
 }
 
 #[test]
