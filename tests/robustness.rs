@@ -61,6 +61,19 @@ fn stderr_of(args: &[&str]) -> String {
     err
 }
 
+/// `simulate` the tiny case over the map `map` into the run file `out`.
+fn simulate_to(map: &Path, out: &Path) {
+    run(&[
+        "simulate",
+        "--config",
+        TINY,
+        "--maps",
+        s(map),
+        "--out",
+        s(out),
+    ]);
+}
+
 /// The tiny configuration with `key = old` replaced by `key = new` (whole line).
 fn tiny_with(edits: &[(&str, &str)]) -> String {
     let mut text = tiny_text();
@@ -441,15 +454,7 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
     }
     assert_eq!(std::fs::read(&p).unwrap(), before, "the input is unchanged");
     let run_file = dir.path().join("run.h5");
-    run(&[
-        "simulate",
-        "--config",
-        TINY,
-        "--maps",
-        s(&p),
-        "--out",
-        s(&run_file),
-    ]);
+    simulate_to(&p, &run_file);
     let before = std::fs::read(&run_file).unwrap();
     let (_, err) = fails(&["spectrum", s(&run_file), "--out", s(&run_file)]);
     assert!(err.contains("refusing to overwrite"), "{err}");
@@ -594,15 +599,7 @@ fn a_stranded_output_temporary_file_is_removed_by_the_next_write() {
         .join(format!("run.h5.{}.tmp", std::process::id()));
     std::fs::write(&dead, b"partial").unwrap();
     std::fs::write(&live, b"being written").unwrap();
-    run(&[
-        "simulate",
-        "--config",
-        TINY,
-        "--maps",
-        s(&p),
-        "--out",
-        s(&run_file),
-    ]);
+    simulate_to(&p, &run_file);
     assert!(
         run_file.exists() && !dead.exists(),
         "the stale file is gone"
