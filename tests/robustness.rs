@@ -388,6 +388,36 @@ fn a_run_over_the_memory_budget_is_refused_before_it_starts_naming_its_size() {
 }
 
 #[test]
+fn plot_windows_must_be_positive() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("f.png");
+    for (cmd, opt) in [
+        (vec!["plot", "stiffness", "--cycles", "nan"], "--cycles"),
+        (vec!["plot", "stiffness", "--cycles", "-1"], "--cycles"),
+        (vec!["plot", "stiffness", "--samples", "0"], "--samples"),
+        (
+            vec!["plot", "film", "--maps", "x.h5", "--load-fraction", "0"],
+            "--load-fraction",
+        ),
+        (
+            vec!["plot", "timeseries", "x.h5", "--revolutions", "0"],
+            "--revolutions",
+        ),
+        (
+            vec!["plot", "overlay", "x.h5", "--revolutions", "-1"],
+            "--revolutions",
+        ),
+        (vec!["plot", "spectrum", "x.h5", "--fmin", "-5"], "--fmin"),
+    ] {
+        let mut args = cmd.clone();
+        args.extend(["--out", s(&png)]);
+        let (_, err) = fails(&args);
+        assert!(err.contains(opt), "{cmd:?}: {err}");
+        assert!(!png.exists());
+    }
+}
+
+#[test]
 fn negative_numbers_parse_as_values() {
     let dir = tempfile::tempdir().unwrap();
     let p = map_file(dir.path(), "m.h5");
@@ -500,12 +530,13 @@ fn maps_build_onto_an_existing_map() {
 // interruption hygiene
 // ------------------------------------------------------------------------------------------
 
-/// A configuration whose map takes long enough to interrupt (1681 points, ~20 s on 2 cores).
+/// A configuration whose map takes long enough to interrupt twice, 4 s apart (6561 points,
+/// ~30 s on 2 idle cores).
 fn slow_config(dir: &Path) -> PathBuf {
     let p = dir.join("slow.toml");
     std::fs::write(
         &p,
-        tiny_with(&[("load_points", "41"), ("position_points", "41")]),
+        tiny_with(&[("load_points", "81"), ("position_points", "81")]),
     )
     .unwrap();
     p
@@ -550,7 +581,7 @@ fn sigint_and_sigterm_write_a_checkpoint_and_say_what_is_kept() {
             "points solved since the last checkpoint are kept"
         );
         assert!(
-            err.contains(&format!("keeps {kept} of 1681 points")),
+            err.contains(&format!("keeps {kept} of 6561 points")),
             "{err}"
         );
         assert!(!out.exists() && !dir.path().join("slow.h5.lock").exists());

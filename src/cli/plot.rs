@@ -172,7 +172,40 @@ fn inputs_and_out(c: &Command) -> (Vec<PathBuf>, &Path) {
     }
 }
 
+/// Refuse numbers that would plot nothing or nonsense (zero, negative, NaN windows).
+fn check_numbers(c: &Command) -> Result<()> {
+    use super::positive;
+    match c {
+        Command::Timeseries(TimeseriesArgs { revolutions, .. })
+        | Command::Overlay(OverlayArgs { revolutions, .. }) => {
+            if let Some(r) = revolutions {
+                positive("--revolutions", *r)?;
+            }
+        }
+        Command::Spectrum(a) => {
+            if !(a.fmin.is_finite() && a.fmin >= 0.0) {
+                bail!("--fmin {}: must be a finite number >= 0", a.fmin);
+            }
+            if let Some(f) = a.fmax {
+                positive("--fmax", f)?;
+            }
+        }
+        Command::Stiffness(a) => {
+            positive("--cycles", a.cycles)?;
+            if a.samples.is_some_and(|n| n < 4) {
+                bail!("--samples {:?}: need at least 4 per mesh period", a.samples);
+            }
+        }
+        Command::Film(a) => {
+            positive("--load-fraction", a.load_fraction)?;
+        }
+        Command::Indicators(_) => {}
+    }
+    Ok(())
+}
+
 pub fn run(c: Command) -> Result<()> {
+    check_numbers(&c)?;
     let (inputs, out) = inputs_and_out(&c);
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     for (p, _) in plot::outputs_for(out)? {
