@@ -552,6 +552,7 @@ fn points_done(p: &Path) -> usize {
 }
 
 #[test]
+#[cfg(unix)]
 fn sigint_and_sigterm_write_a_checkpoint_and_say_what_is_kept() {
     use std::os::unix::process::ExitStatusExt;
     let dir = tempfile::tempdir().unwrap();
@@ -663,6 +664,7 @@ fn a_second_build_of_one_target_is_refused_while_the_first_runs() {
 // ------------------------------------------------------------------------------------------
 
 #[test]
+#[cfg(unix)]
 fn broken_pipe_ends_quietly_with_sigpipe() {
     use std::os::unix::process::ExitStatusExt;
     // the reader is gone before the first line is written
