@@ -33,7 +33,7 @@ pub const FINDINGS: [(&str, &str); 9] = [
     ),
     (
         "film_thicker_friction_lower_second_dtc",
-        "TDC, cracked tooth in its second double-contact zone: mean film higher and mean |mu| lower at 70 % than at 0 %",
+        "TDC, cracked tooth in its second double-contact zone: mean film higher and mean friction coefficient magnitude lower at 70 % than at 0 %",
     ),
 ];
 

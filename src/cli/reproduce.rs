@@ -416,10 +416,45 @@ pub fn run(a: Args) -> Result<()> {
         &out.join("data").join("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
-    let report = report(&cfg, &summary, worst);
+    let mut report = report(&cfg, &summary, worst);
+    report.push_str(&robustness(&cfg, &map)?);
     tribogear::io::write_atomic(&out.join("report.md"), report.as_bytes())?;
     println!("{}", out.join("report.md").display());
     Ok(())
+}
+
+/// The report's section on the resonance margin of the case and the paper's findings as
+/// judged by `tribogear::study` (the one-at-a-time sensitivity is `tribogear sensitivity`).
+fn robustness(cfg: &Config, map: &tribogear::maps::ContactMap) -> Result<String> {
+    use tribogear::study::{findings, FINDINGS};
+    let k = tribogear::dynamics::case::static_mesh_stiffness(cfg, ContactModel::Tdc, Some(map))?;
+    let lin = tribogear::analysis::modes::linearisation(cfg, &k)?;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "\n## Resonance margin and findings\n\nTDC mean mesh stiffness {:.4e} N/m (`tribogear \
+         modes`). Margins of the mesh harmonics to the nearest mode carrying >= 10 % of the \
+         mesh strain energy (the paper: 2400 rpm is away from the resonance region):\n\n\
+         | harmonic | frequency (Hz) | nearest mode (Hz) | separation |\n|---|---|---|---|",
+        lin.stiffness_n_per_m
+    );
+    for m in &lin.resonance_margin {
+        let _ = writeln!(
+            o,
+            "| {} | {:.0} | {} | {} |",
+            m.harmonic,
+            m.frequency_hz,
+            m.nearest_mode_hz.map_or("-".into(), |f| format!("{f:.0}")),
+            m.separation_rel
+                .map_or("-".into(), |x| format!("{:.1} %", 100.0 * x))
+        );
+    }
+    let f = findings(cfg, map)?;
+    let _ = writeln!(o, "\nThe paper's findings judged on DDC/TDC runs at 0/35/70 % (`src/study.rs`; their sensitivity to the unstated parameters: `tribogear sensitivity`, docs/sensitivity.md):\n\n| finding | test | holds |\n|---|---|---|");
+    for (i, (name, test)) in FINDINGS.iter().enumerate() {
+        let _ = writeln!(o, "| {name} | {test} | {} |", yes(f.holds[i]));
+    }
+    Ok(o)
 }
 
 /// The markdown report: each finding of the paper next to this program's number.
