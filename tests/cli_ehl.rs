@@ -102,7 +102,8 @@ fn dry_mode_matches_hertz_and_limits_switch() {
 fn modes_json_lists_natural_frequencies() {
     // with the adopted J_g = 4.77e-2 the dominant mesh mode at the mean stiffness lies at
     // ~6.3 kHz (tests/modes_paper.rs has the full study); here: the CLI contract
-    let v = json(&["modes", "--json"]);
+    // (the hertz model: no contact map needed, so the test does not build the default map)
+    let v = json(&["modes", "--json", "--model", "hertz"]);
     let f: Vec<f64> = v["natural_frequencies_hz"]
         .as_array()
         .unwrap()

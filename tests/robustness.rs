@@ -669,7 +669,8 @@ fn broken_pipe_ends_quietly_with_sigpipe() {
     use std::os::unix::process::ExitStatusExt;
     // the reader is gone before the first line is written
     let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("tribogear"))
-        .args(["modes", "--json"])
+        // hertz: no contact map needed (nothing is built or printed before the first line)
+        .args(["modes", "--json", "--model", "hertz"])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
