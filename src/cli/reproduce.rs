@@ -12,13 +12,13 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tribogear::analysis::indicators::Indicators;
 use tribogear::analysis::modes::natural_modes_from_config;
-use tribogear::analysis::spectrum::{amplitude_spectrum, Spectrum};
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::simulate;
 use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings};
 use tribogear::io::output::{write_check_h5, write_simulation_h5, Summary};
 use tribogear::plot::{self, data::read_sweep_csv, figures, SimRecord};
 use tribogear::stiffness::mesh::MeshStiffness;
+use tribogear::study::{amplitude_at, cluster, revolution_spectrum, Cluster};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
@@ -61,14 +61,6 @@ struct ModelRun {
 }
 
 #[derive(Serialize)]
-struct Cluster {
-    band_hz: (f64, f64),
-    peaks_hz: Vec<f64>,
-    median_spacing_hz: f64,
-    strongest_hz: f64,
-}
-
-#[derive(Serialize)]
 struct CheckSummary {
     cycles: f64,
     surrogate: Indicators,
@@ -99,57 +91,6 @@ struct StudySummary {
 
 fn model_name(m: ContactModel) -> String {
     format!("{m:?}").to_lowercase()
-}
-
-/// Amplitude at the bin nearest `f_hz`.
-fn amplitude_at(s: &Spectrum, f_hz: f64) -> f64 {
-    let df = s.freq_hz.get(1).copied().unwrap_or(1.0);
-    let k = (f_hz / df).round() as usize;
-    s.amplitude.get(k).copied().unwrap_or(f64::NAN)
-}
-
-/// Spectrum of whole revolutions of `x` sampled at `dt_s`.
-fn revolution_spectrum(x: &[f64], dt_s: f64, f_pinion_hz: f64) -> Spectrum {
-    let per_rev = (1.0 / (f_pinion_hz * dt_s)).round() as usize;
-    let revs = (x.len() / per_rev.max(1)).max(1);
-    let n = (revs * per_rev).min(x.len());
-    amplitude_spectrum(&x[x.len() - n..], 1.0 / dt_s)
-}
-
-/// Local maxima of the spectrum inside `band`, mesh harmonics (k f_mesh, +-1 bin) left out,
-/// above 5 % of the largest of them, and the median spacing of neighbouring ones (the
-/// sideband spacing of a cluster); the strongest is the cluster's centre.
-fn cluster(s: &Spectrum, band: (f64, f64), f_mesh_hz: f64) -> Option<Cluster> {
-    let a = &s.amplitude;
-    let df = s.freq_hz.get(1).copied().unwrap_or(1.0);
-    let harmonic = |f: f64| {
-        let k = (f / f_mesh_hz).round();
-        k >= 1.0 && (f - k * f_mesh_hz).abs() <= 1.5 * df
-    };
-    let idx: Vec<usize> = (1..a.len() - 1)
-        .filter(|&k| s.freq_hz[k] >= band.0 && s.freq_hz[k] <= band.1 && !harmonic(s.freq_hz[k]))
-        .collect();
-    let top = idx.iter().map(|&k| a[k]).fold(0.0, f64::max);
-    if top <= 0.0 {
-        return None;
-    }
-    let peaks: Vec<usize> = idx
-        .iter()
-        .copied()
-        .filter(|&k| a[k] > a[k - 1] && a[k] >= a[k + 1] && a[k] >= 0.05 * top)
-        .collect();
-    let strongest = *peaks.iter().max_by(|&&i, &&j| a[i].total_cmp(&a[j]))?;
-    let mut gaps: Vec<f64> = peaks
-        .windows(2)
-        .map(|w| s.freq_hz[w[1]] - s.freq_hz[w[0]])
-        .collect();
-    gaps.sort_by(f64::total_cmp);
-    Some(Cluster {
-        band_hz: band,
-        peaks_hz: peaks.iter().map(|&k| s.freq_hz[k]).collect(),
-        median_spacing_hz: gaps.get(gaps.len() / 2).copied().unwrap_or(f64::NAN),
-        strongest_hz: s.freq_hz[strongest],
-    })
 }
 
 fn fig(out: &Path, name: &str, f: Result<plot::Figure, plot::PlotError>) -> Result<()> {
