@@ -41,7 +41,7 @@ fn pitch_point_at_the_default_load() {
     ] {
         assert!(v[k].as_f64().is_some_and(f64::is_finite), "{k}: {}", v[k]);
     }
-    // physics.md section 1: R at the pitch point 12.064 mm; pure rolling there
+    // docs/physics.md section 1: R at the pitch point 12.064 mm; pure rolling there
     assert!((v["r_eq_m"].as_f64().unwrap() - 12.064e-3).abs() < 1e-6);
     assert!(v["slide_roll_ratio"].as_f64().unwrap().abs() < 1e-9);
     // film between the Dowson-Higginson minimum-film scale and 3x it, below the Hertz width
@@ -59,7 +59,7 @@ fn pitch_point_at_the_default_load() {
 
 #[test]
 fn dry_mode_matches_hertz_and_limits_switch() {
-    // Hertz line contact (physics.md section 5): p_max within 1 %
+    // Hertz line contact (docs/physics.md section 5): p_max within 1 %
     let d = json(&[
         "ehl",
         "--dry",

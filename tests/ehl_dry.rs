@@ -1,6 +1,6 @@
 //! Dry line contact with the EHL solver's elastic model: Hertz pressure and half-width
-//! (b = sqrt(8wR/(pi E')), p_h = 2w/(pi b), physics.md section 5) and the contact compliance of
-//! eq. 9 against the closed form 1/k_c = (4/(pi E' L)) ln(2 x0/b) (physics.md; re-derived in
+//! (b = sqrt(8wR/(pi E')), p_h = 2w/(pi b), docs/physics.md section 5) and the contact compliance of
+//! eq. 9 against the closed form 1/k_c = (4/(pi E' L)) ln(2 x0/b) (docs/physics.md; re-derived in
 //! src/ehl/reference.rs and checked in tests/ehl_reference.rs).
 
 use tribogear::ehl::reference::*;
@@ -64,7 +64,7 @@ fn dry_matches_hertz_and_closed_form_compliance() {
 }
 
 /// x0 = e b/2 reproduces the constant Hertz stiffness k_h = pi E' L/4 (5.437e9 N/m,
-/// physics.md section 2) to within 1%.
+/// docs/physics.md section 2) to within 1%.
 #[test]
 fn dry_hertz_special_case() {
     let f = 10135.0;

@@ -1,6 +1,6 @@
 //! Robustness envelope: the default (paper) model - Roelands, Dowson-Higginson, Ree-Eyring
 //! tau0 = 5 MPa - must converge (eq. 19) at every contact position of the paper gear's path of
-//! contact (s = 11.185..24.314 mm from N1, physics.md section 1), tooth loads 5%..300% of the
+//! contact (s = 11.185..24.314 mm from N1, docs/physics.md section 1), tooth loads 5%..300% of the
 //! nominal 10.1 kN (500 N m / r_b 49.334 mm) and pinion speeds 100..10000 rpm, on a coarse grid.
 
 use rayon::prelude::*;

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use tribogear::ehl::kernel::{deflection_m, strip_log_integral, ElasticKernel};
 use tribogear::ehl::reference;
 
-/// physics.md section 5: A(k) = (k+1/2)(ln|k+1/2|-1) - (k-1/2)(ln|k-1/2|-1) is the integral of
+/// docs/physics.md section 5: A(k) = (k+1/2)(ln|k+1/2|-1) - (k-1/2)(ln|k-1/2|-1) is the integral of
 /// ln|s| over [k-1/2, k+1/2]; check against a fine midpoint quadrature.
 #[test]
 fn strip_integral_matches_quadrature() {
@@ -50,7 +50,7 @@ fn dcfft_equals_direct_sum() {
 
 /// Deflection of the Hertz pressure p_h sqrt(1 - x^2/b^2): inside |x| < b the deformed gap
 /// x^2/2R - v(x) is flat (that is the Hertz solution); outside it grows. Hertz: b = sqrt(8wR/(pi E')),
-/// p_h = 2w/(pi b) with E' = E/(1-nu^2) (physics.md section 5).
+/// p_h = 2w/(pi b) with E' = E/(1-nu^2) (docs/physics.md section 5).
 #[test]
 fn hertz_pressure_gives_flat_gap() {
     let e = 210e9 / (1.0 - 0.3f64 * 0.3);

@@ -1,13 +1,13 @@
 //! Steady EHL line contact: film thickness against the Moes/Venner and Dowson-Higginson fits,
 //! heavy-load Hertz limit, load balance (eq. 16), mass-flux conservation (eq. 14), grid
 //! convergence, Ree-Eyring friction (eqs. 17-18) and its Newtonian limit.
-//! Reference formulas: /work/shared/reference/physics.md section 5 (recomputed in
+//! Reference formulas: docs/physics.md section 5 (recomputed in
 //! tests/ehl_reference.rs).
 
 use tribogear::ehl::reference::*;
 use tribogear::ehl::*;
 
-const E_RED: f64 = 210e9 / (1.0 - 0.09); // E' = E/(1-nu^2), steel, physics.md
+const E_RED: f64 = 210e9 / (1.0 - 0.09); // E' = E/(1-nu^2), steel, docs/physics.md
 const L_FACE: f64 = 0.03; // face width (m), paper
 
 /// Contact with prescribed Moes M and L (pure rolling, R = 12.064 mm).
@@ -27,7 +27,7 @@ fn contact_for(m: f64, l: f64, lub: &Lubricant) -> ContactInput {
     }
 }
 
-/// Paper gear at contact position s (m from N1), pinion speed rpm; physics.md section 1:
+/// Paper gear at contact position s (m from N1), pinion speed rpm; docs/physics.md section 1:
 /// rho_p = s, rho_g = 54.723 mm - s, u_p = w_p s, u_g = w_g (N1N2 - s), w_g = w_p 42/86.
 fn gear_contact(s: f64, force: f64, rpm: f64) -> ContactInput {
     let n1n2 = 54.723e-3;
@@ -95,7 +95,7 @@ fn moes_and_dowson_higginson_fits() {
     }
 }
 
-/// physics.md worked example (pitch point, 200 N m, 1000 rpm): Moes h_c 1.179 um,
+/// docs/physics.md worked example (pitch point, 200 N m, 1000 rpm): Moes h_c 1.179 um,
 /// Dowson-Higginson h_min 0.918 um, b 134 um, p_h 641 MPa.
 #[test]
 fn physics_md_example_point() {

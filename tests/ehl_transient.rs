@@ -5,7 +5,7 @@ use tribogear::ehl::*;
 
 const E_RED: f64 = 210e9 / (1.0 - 0.09);
 
-/// Paper gear at contact position s (m from N1); physics.md section 1.
+/// Paper gear at contact position s (m from N1); docs/physics.md section 1.
 fn gear_contact(s: f64, force: f64, rpm: f64) -> ContactInput {
     let n1n2 = 54.723e-3;
     let wp = 2.0 * std::f64::consts::PI * rpm / 60.0;

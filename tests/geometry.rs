@@ -1,5 +1,5 @@
 //! Gear geometry against closed forms for the paper pair (42/86, m = 2.5 mm, 20 deg,
-//! standard rack 1.0/1.25). Reference values: ../shared/reference/physics.md section 1,
+//! standard rack 1.0/1.25). Reference values: docs/physics.md section 1,
 //! re-derived by hand from r = mZ/2, r_b = r cos(a0), r_a = r + m, N1N2 = a sin(a0),
 //! s_A = N1N2 - sqrt(r_ag^2 - r_bg^2), s_E = sqrt(r_ap^2 - r_bp^2), p_b = pi m cos(a0).
 
@@ -18,7 +18,7 @@ fn close(a: f64, b: f64, tol: f64, what: &str) {
 #[test]
 fn paper_pair_line_of_action_and_contact_ratio() {
     let g = paper();
-    // physics.md section 1: N1N2 = 54.723 mm, s_A = 11.185, s_P = 17.956, s_E = 24.314 mm,
+    // docs/physics.md section 1: N1N2 = 54.723 mm, s_A = 11.185, s_P = 17.956, s_E = 24.314 mm,
     // p_b = 7.380 mm, eps = 1.7789 (all quoted to the last digit shown).
     close(g.n1n2_m * 1e3, 54.723, 5e-4, "N1N2");
     close(g.s_start_m * 1e3, 11.185, 5e-4, "s_A");
@@ -51,7 +51,7 @@ fn paper_pair_line_of_action_and_contact_ratio() {
 
 #[test]
 fn root_below_base_branch_is_detected() {
-    // r_f > r_b exactly when Z >= 42 for the 20 deg rack with h_f* = 1.25 (physics.md s.1):
+    // r_f > r_b exactly when Z >= 42 for the 20 deg rack with h_f* = 1.25 (docs/physics.md s.1):
     // r_f - r_b = m (Z/2 (1 - cos a0) - 1.25), zero at Z = 2.5/(1 - cos 20deg) = 41.45.
     let g41 = GearPair::new(41, 86, 2.5e-3, 20f64.to_radians(), 1.0, 1.25).unwrap();
     let g42 = GearPair::new(42, 86, 2.5e-3, 20f64.to_radians(), 1.0, 1.25).unwrap();

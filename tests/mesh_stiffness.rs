@@ -63,7 +63,7 @@ fn healthy_stiffness_against_iso6336() {
 
 #[test]
 fn independent_script_sanity_numbers() {
-    // physics.md section 4 (independent script, straight limit line, bores 15/30 mm):
+    // docs/physics.md section 4 (independent script, straight limit line, bores 15/30 mm):
     // healthy single-pair stiffness 3.54-3.56e8 N/m, mean mesh 5.74e8 N/m. Our foundation
     // and integration are derived separately, so allow 5 %.
     let m = paper(0.0);

@@ -1,6 +1,6 @@
 //! Root crack on the pinion tooth: identity at severity 0, monotonicity, continuity across the
 //! centre-line case switch, locality, validation, an independent integral of the reduced
-//! section, and physics.md section 4 sanity numbers.
+//! section, and docs/physics.md section 4 sanity numbers.
 
 use std::f64::consts::PI;
 use tribogear::stiffness::quadrature::GaussLegendre;
@@ -21,7 +21,7 @@ const LINES: [LimitLine; 5] = [
     LimitLine::ParabolicToothTipVertex,
 ];
 
-/// Contact points on the pinion's path of contact, s in [11.185, 24.314] mm (physics.md 1),
+/// Contact points on the pinion's path of contact, s in [11.185, 24.314] mm (docs/physics.md 1),
 /// both double-contact zones and the single-contact zone [16.93, 18.57] mm.
 const S_POINTS: [f64; 7] = [
     11.2e-3, 13.0e-3, 15.0e-3, 16.93e-3, 17.956e-3, 18.57e-3, 24.3e-3,
@@ -107,7 +107,7 @@ fn both_references_agree_and_centre_line_is_where_expected() {
     let half = pinion(Some(Crack::new(0.5, SeverityReference::ThroughThickness)));
     let g = half.crack_geometry().unwrap();
     assert!(g.tip_y_m.abs() < 1e-18, "{}", g.tip_y_m);
-    // q_max(centre line) = h_c / sin(pi/3) with h_c = 2.5802 mm (physics.md section 4).
+    // q_max(centre line) = h_c / sin(pi/3) with h_c = 2.5802 mm (docs/physics.md section 4).
     assert!((g.depth_m - 2.5802e-3 / (PI / 3.0).sin()).abs() < 1e-7);
     let past = pinion(Some(Crack::new(0.7, SeverityReference::ThroughThickness)));
     assert!(past.crack_geometry().unwrap().past_centre_line());
@@ -316,7 +316,7 @@ fn foundation_terms_with_and_without_crack_effect() {
     }
 }
 
-/// physics.md section 4 (independent script: straight limit line, no crack effect on k_f,
+/// docs/physics.md section 4 (independent script: straight limit line, no crack effect on k_f,
 /// bores 15/30 mm): at 70% "to the centre line" the single-contact-zone stiffness of the
 /// cracked pair drops about 10% with k_f and about 26% without k_f. This model gives 10.1% and
 /// 25.0% (mean over the single-contact zone [16.93, 18.57] mm).

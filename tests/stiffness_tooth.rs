@@ -165,7 +165,7 @@ fn angle_form_matches_cartesian_integral_both_branches() {
     }
 }
 
-/// Tian's closed integrand (physics.md section 2) integrated directly in the angle a, as a
+/// Tian's closed integrand (docs/physics.md section 2) integrated directly in the angle a, as a
 /// second check of the algebra (bending, shear, axial) for Z >= 42.
 #[test]
 fn physics_md_tian_integrals_for_z42_and_z86() {
@@ -244,7 +244,7 @@ fn load_angle_and_contact_geometry() {
 
 #[test]
 fn hertz_stiffness_paper_value() {
-    // physics.md section 2: 5.437e9 N/m for E 210 GPa, nu 0.3, L 30 mm.
+    // docs/physics.md section 2: 5.437e9 N/m for E 210 GPa, nu 0.3, L 30 mm.
     let k = hertz_stiffness_n_per_m(210e9, 0.3, 0.03);
     assert!(rel(k, 5.437e9) < 1e-4, "{k}");
 }
@@ -254,7 +254,7 @@ fn outside_profile_and_bad_parameters_are_errors() {
     let p = ToothParams::paper_pinion();
     let m = ToothModel::new(&p, None).unwrap();
     let (lo, hi) = m.roll_range_m();
-    // physics.md section 1: s_E = 24.314 mm (pinion tip), root circle above base circle.
+    // docs/physics.md section 1: s_E = 24.314 mm (pinion tip), root circle above base circle.
     assert!((hi - 24.314e-3).abs() < 1e-6);
     for bad in [lo - 1e-6, hi + 1e-6, f64::NAN, -1.0] {
         match m.compliance(bad) {
@@ -280,7 +280,7 @@ fn outside_profile_and_bad_parameters_are_errors() {
     assert_eq!(one_shot, m.compliance(17.956e-3).unwrap());
 }
 
-/// Paper pair (physics.md sections 1 and 4).
+/// Paper pair (docs/physics.md sections 1 and 4).
 struct Pair {
     pinion: ToothModel,
     gear: ToothModel,
@@ -309,7 +309,7 @@ impl Pair {
 
 #[test]
 fn paper_pair_contact_path() {
-    // physics.md section 1: N1N2 54.723 mm, s_A 11.185, s_E 24.314 mm.
+    // docs/physics.md section 1: N1N2 54.723 mm, s_A 11.185, s_E 24.314 mm.
     let pair = Pair::new();
     assert!((pair.n1n2 - 54.723e-3).abs() < 1e-6);
     let s_a = pair.n1n2 - pair.gear.roll_range_m().1;
@@ -317,7 +317,7 @@ fn paper_pair_contact_path() {
     assert!((pair.pinion.roll_range_m().1 - 24.314e-3).abs() < 1e-6);
 }
 
-/// Sanity against physics.md section 4 (independent script, bores 15/30 mm): single-pair
+/// Sanity against docs/physics.md section 4 (independent script, bores 15/30 mm): single-pair
 /// stiffness 3.54-3.56e8 N/m in the single-contact zone, mean mesh stiffness 5.74e8 N/m.
 /// This model gives 3.62-3.64e8 and 5.88e8 (about +2.4%). The difference is understood (see
 /// `independent_script_assumptions_reproduce_physics_md`): that script evaluated theta_f with
@@ -345,13 +345,13 @@ fn paper_pair_stiffness_sanity() {
     }
     let mean = sum / n as f64;
     assert!(rel(mean, 5.74e8) < 0.03, "mean {mean:e}");
-    // The fillet foundation dominates the tooth compliance here (physics.md section 3).
+    // The fillet foundation dominates the tooth compliance here (docs/physics.md section 3).
     let c = pair.pinion.compliance(17.956e-3).unwrap();
     assert!(c.foundation_m_per_n > c.bending_m_per_n + c.shear_m_per_n + c.axial_m_per_n);
 }
 
 /// Smaller bore -> larger h_f; the foundation compliance must respond (k_f is sensitive to the
-/// bore, physics.md section 3) and the beam terms must not.
+/// bore, docs/physics.md section 3) and the beam terms must not.
 #[test]
 fn bore_only_changes_foundation() {
     let p = ToothParams::paper_pinion();
@@ -366,8 +366,8 @@ fn bore_only_changes_foundation() {
     assert!(a.foundation_m_per_n != b.foundation_m_per_n);
 }
 
-/// The physics.md section 4 numbers are reproduced to 0.5% when the foundation term is
-/// evaluated with that script's two assumptions: theta_f from physics.md's formula with
+/// The docs/physics.md section 4 numbers are reproduced to 0.5% when the foundation term is
+/// evaluated with that script's two assumptions: theta_f from docs/physics.md's formula with
 /// h_a* = 1.0 (this crate derives it from the generating rack, whose addendum is the gear's
 /// dedendum 1.25, see `fillet.rs`), and u_f measured from x_0 = X(a_f) (this crate: from r_f).
 #[test]

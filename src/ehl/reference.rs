@@ -1,6 +1,6 @@
 //! Closed-form reference results for line contacts: Hertz, Moes/Venner central film,
 //! Dowson-Higginson minimum film, Dowson-Toyoda central film, dry contact compliance.
-//! Sources: /work/shared/reference/physics.md section 5 (formulas re-derived and checked in
+//! Sources: docs/physics.md section 5 (formulas re-derived and checked in
 //! tests/ehl_reference.rs).
 
 use std::f64::consts::PI;
@@ -54,7 +54,7 @@ pub fn dimensionless_groups(
 }
 
 /// Moes/Venner fit of the dimensionless central film `H_c = (h_c/R)(2U)^(-1/2)` of an
-/// isothermal Newtonian line contact (physics.md section 5).
+/// isothermal Newtonian line contact (docs/physics.md section 5).
 pub fn moes_central_h(m: f64, l: f64) -> f64 {
     let h_ri = 3.0 / m;
     let h_ei = 2.621 * m.powf(-0.2);

@@ -4,7 +4,7 @@
 //! # Geometry (tooth frame: x along the tooth centre line from the gear centre, y across it)
 //! * The crack starts at the root point of the modelled flank, `(x_0, h_c)`: for Z >= 42 the
 //!   point where the (extended) involute meets the root circle, `h_c = Y(a_f)` (42T, m 2.5:
-//!   2.5802 mm, physics.md section 4; the test reproduces it); for Z <= 41 the foot of the
+//!   2.5802 mm, docs/physics.md section 4; the test reproduces it); for Z <= 41 the foot of the
 //!   straight flank below the base circle, `h_c = r_b sin(alpha_2)`.
 //! * It runs straight, towards the centre line and towards the gear body, at angle `v` to the
 //!   centre line (paper: v = pi/3). Depth q: tip at `(x_0 - q cos v, h_q)`, `h_q = h_c - q sin v`
@@ -32,7 +32,7 @@
 //!     parabola", past the centre line a second case applies) and of Chen & Shao 2011, as far
 //!     as I remember the latter (its text could not be retrieved here).
 //!   - [`LimitLine::ParabolicToothTipVertex`]: `y_lim = h_a - (h_a - h_q)(1 - xi)^2`.
-//!   - [`LimitLine::Straight`]: `y_lim = h_q + (h_a - h_q) xi` (physics.md's independent script).
+//!   - [`LimitLine::Straight`]: `y_lim = h_q + (h_a - h_q) xi` (docs/physics.md's independent script).
 //!   - [`LimitLine::Parallel`]: `y_lim = h_q` in both cases (only valid while the tooth tip keeps
 //!     material, `h_q > -h_a`).
 //!
@@ -40,7 +40,7 @@
 //!   used is not known. `Parabolic`, `ChenShao` and `Parallel` are continuous at q -> 0 and through
 //!   the centre-line case switch. `Straight` and `ParabolicToothTipVertex` jump at q = 0+
 //!   (their q -> 0 limit still cuts the flank, whose half thickness is concave in x): the
-//!   stiffness drops by 2-15% for an infinitesimal crack. physics.md's independent numbers
+//!   stiffness drops by 2-15% for an infinitesimal crack. docs/physics.md's independent numbers
 //!   (straight line, healthy k_f) are reproduced to ~1% by `LimitLine::Straight` without
 //!   foundation effect (tests), which validates the crack geometry (start, direction, depth).
 //! * Crack effect on the fillet foundation (paper's alpha'_1, u'_f, S'_f from ref. \[7\]): the

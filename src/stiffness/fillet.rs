@@ -10,7 +10,7 @@
 //!
 //! with `h_f = r_f / r_int` (root radius over bore radius) and `theta_f` the half angle of the
 //! tooth at the root circle (from the tooth centre line to the junction of fillet and root
-//! circle). The coefficient table is the one of physics.md section 3 (the same numbers appear in
+//! circle). The coefficient table is the one of docs/physics.md section 3 (the same numbers appear in
 //! three public codes: petrobras/ross, PHM-BGU `getParam.m`, a Python stiffness solver; the
 //! PHM-BGU code uses the same ordering [1/theta^2, h^2, h/theta, 1/theta, h, 1]).
 //!
@@ -24,7 +24,7 @@
 //! theta_f = [pi/2 + 2 tan(alpha0) (h_f* - rho*) + 2 rho*/cos(alpha0)] / Z
 //! ```
 //!
-//! which is physics.md's formula with its `h_a*` read as the RACK addendum = gear dedendum
+//! which is docs/physics.md's formula with its `h_a*` read as the RACK addendum = gear dedendum
 //! coefficient h_f* (1.25). The rack tip radius `rho* = c*/(1 - sin(alpha0))` (c* = h_f* - h_a*)
 //! is the largest radius whose rounding stays inside the clearance zone (the straight flank of
 //! the rack still reaches depth h_a* m): the rounding touches the flank at depth

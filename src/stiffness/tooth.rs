@@ -2,7 +2,7 @@
 //!
 //! # Model
 //! Yang & Lin (1987) / Tian (2004) cantilever on the tooth centre line, in Tian's angle form
-//! (physics.md section 2), plus the Sainsot et al. (2004) fillet foundation and the Chen & Shao
+//! (docs/physics.md section 2), plus the Sainsot et al. (2004) fillet foundation and the Chen & Shao
 //! (2011) root crack ([`super::crack`]).
 //!
 //! Tooth frame: origin at the gear centre, x along the tooth centre line, y across it.
@@ -26,7 +26,7 @@
 //! `1/k_b = int M^2/(F^2 E I_x) dx`, `1/k_s = int 1.2 cos^2(alpha_1)/(G A_x) dx`,
 //! `1/k_a = int sin^2(alpha_1)/(E A_x) dx`, `G = E / (2(1 + nu))`, `I_x = (2h_x)^3 L/12`,
 //! `A_x = 2 h_x L` (healthy). Substituting `x = X(a)`, `dx = r_b (a - alpha_2) cos a da`
-//! gives exactly Tian's integrals of physics.md section 2 (the tests check this against a
+//! gives exactly Tian's integrals of docs/physics.md section 2 (the tests check this against a
 //! direct Cartesian integral).
 //!
 //! **Root branches.** Z >= 42 (root circle above the base circle): the flank is the involute
@@ -200,7 +200,7 @@ impl ToothCompliance {
 }
 
 /// Constant Hertzian contact stiffness of the traditional model,
-/// `k_h = pi E L / (4 (1 - nu^2))` (N/m); 5.437e9 N/m for the paper pair (physics.md section 2).
+/// `k_h = pi E L / (4 (1 - nu^2))` (N/m); 5.437e9 N/m for the paper pair (docs/physics.md section 2).
 pub fn hertz_stiffness_n_per_m(youngs_pa: f64, poisson: f64, face_width_m: f64) -> f64 {
     std::f64::consts::PI * youngs_pa * face_width_m / (4.0 * (1.0 - poisson * poisson))
 }
@@ -713,7 +713,7 @@ mod tests {
 
     #[test]
     fn branch_constants_of_paper_pair() {
-        // physics.md section 2: a_f 42T 0.011458, 86T -0.226811; section 4: h_c(42T) 2.5802 mm.
+        // docs/physics.md section 2: a_f 42T 0.011458, 86T -0.226811; section 4: h_c(42T) 2.5802 mm.
         let p = ToothModel::new(&ToothParams::paper_pinion(), None).unwrap();
         assert!(!p.root_below_base());
         assert!(
