@@ -9,18 +9,7 @@ use tribogear::ehl::kernel::ElasticKernel;
 use tribogear::ehl::*;
 
 fn pitch_contact(force: f64) -> ContactInput {
-    let wp = 2.0 * std::f64::consts::PI * 2400.0 / 60.0;
-    let wg = wp * 42.0 / 86.0;
-    let rp = 17.956e-3;
-    let rg = 54.723e-3 - rp;
-    ContactInput {
-        force_n: force,
-        face_width_m: 0.03,
-        r_eq_m: rp * rg / (rp + rg),
-        e_reduced_pa: 210e9 / (1.0 - 0.09),
-        u_p_m_s: wp * rp,
-        u_g_m_s: wg * rg,
-    }
+    tribogear::ehl::samples::pitch_contact(force, 2400.0, 1.0)
 }
 
 fn benches(c: &mut Criterion) {

@@ -448,7 +448,7 @@ impl DryGrid {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_cases::pitch_contact;
+    use super::super::samples::pitch_contact;
     use super::*;
 
     /// A contact solve that cannot reach its tolerance (0 here) within 20 iterations per node

@@ -106,13 +106,12 @@ pub mod reference;
 mod regrid;
 mod reynolds;
 pub mod rheology;
+pub mod samples;
 mod sensitivities;
 mod settings;
 mod solution;
 mod solve;
 mod state;
-#[cfg(test)]
-mod test_cases;
 mod workspace;
 
 pub use dry::DrySolution;

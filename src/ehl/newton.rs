@@ -294,7 +294,7 @@ impl EhlWorkspace {
 #[cfg(test)]
 mod tests {
     use super::super::problem::{Problem, Scales};
-    use super::super::test_cases::pitch_contact;
+    use super::super::samples::pitch_contact;
     use super::super::{EhlWorkspace, Lubricant, SolverSettings};
 
     /// The Newton step must satisfy F(z + t dz) - F(z) = -t F(z) + O(t^2) for all rows.

@@ -201,7 +201,7 @@ impl Preconditioner {
 mod tests {
     use super::super::grid::argmax;
     use super::super::problem::{Problem, Scales};
-    use super::super::test_cases::pitch_contact;
+    use super::super::samples::pitch_contact;
     use super::super::{EhlWorkspace, Lubricant, SolverSettings};
 
     /// The low-rank active-set update of the factorised preconditioner applies the same

@@ -182,7 +182,7 @@ fn couette_coef(dx: f64, upwind: Upwind, i: usize) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::super::problem::{Problem, Scales};
-    use super::super::test_cases::pitch_contact;
+    use super::super::samples::pitch_contact;
     use super::super::{EhlWorkspace, Lubricant, SolverSettings};
 
     /// Reynolds-row Jacobian entries against central finite differences.
