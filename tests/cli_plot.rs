@@ -222,6 +222,43 @@ fn plot_stiffness_png_and_svg() {
     assert!(svg.contains("crack 35 %") && svg.contains("N/m"));
 }
 
+/// Figure 4(b) from runs: the mesh stiffness the integrators used and the cracked tooth's
+/// load share, read from the runs' `pair_stiffness` and `ldf` datasets.
+#[test]
+fn plot_stiffness_from_runs() {
+    let i = inputs();
+    let out = i.dir.join("fig4b_runs");
+    run(&[
+        "plot",
+        "stiffness",
+        "--runs",
+        &i.ddc,
+        &i.tdc,
+        "--labels",
+        "DDC,TDC",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    check_both(&out, "dynamic runs");
+    let svg = std::fs::read_to_string(out.with_extension("svg")).unwrap();
+    assert!(svg.contains("DDC") && svg.contains("TDC") && svg.contains("cracked tooth enters"));
+    // a window the record does not hold is refused, naming the record's span
+    let e = fails(&[
+        "plot",
+        "stiffness",
+        "--runs",
+        &i.ddc,
+        "--cycles",
+        "1000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("does not hold") && e.contains("1000 mesh cycles"),
+        "{e}"
+    );
+}
+
 #[test]
 fn plot_film_from_map_and_runs() {
     let i = inputs();

@@ -95,6 +95,14 @@ pub struct StiffnessArgs {
     /// Samples per mesh period (default: the config's stiffness.samples_per_mesh).
     #[arg(long, value_name = "N")]
     samples: Option<usize>,
+    /// Instead of the quasi-static curves: simulate outputs (e.g. traditional, DDC and TDC);
+    /// draws the mesh stiffness each run's integrator used under its dynamic tooth force and
+    /// the cracked tooth's load-distribution factor (figure 4b).
+    #[arg(long, value_name = "FILE.h5", num_args = 1.., conflicts_with_all = ["cracks", "samples", "config"])]
+    runs: Vec<PathBuf>,
+    /// Legend labels for --runs, comma separated (default: model and crack of each file).
+    #[arg(long, value_delimiter = ',', requires = "runs")]
+    labels: Vec<String>,
     #[command(flatten)]
     out: OutArgs,
 }
@@ -157,7 +165,10 @@ fn inputs_and_out(c: &Command) -> (Vec<PathBuf>, &Path) {
     match c {
         Command::Timeseries(a) => (a.files.clone(), &a.out.out),
         Command::Spectrum(a) => (vec![a.file.clone()], &a.out.out),
-        Command::Stiffness(a) => (a.config.config.iter().cloned().collect(), &a.out.out),
+        Command::Stiffness(a) => (
+            a.config.config.iter().chain(&a.runs).cloned().collect(),
+            &a.out.out,
+        ),
         Command::Film(a) => (
             a.maps
                 .iter()
@@ -243,11 +254,45 @@ pub fn run(c: Command) -> Result<()> {
                     .config
                     .as_ref()
                     .context("--modes: the file stores no configuration")?;
-                let modes = tribogear::analysis::modes::natural_modes_from_config(cfg)?;
-                opts.natural_hz =
-                    modes.mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
+                let r = tribogear::io::h5::H5Reader::open(&a.file)?;
+                let (natural, stored) = tribogear::io::output::mesh_modes_of_run(&r, "/", cfg)?;
+                if !stored {
+                    eprintln!(
+                        "note: {} stores no mesh modes of its model (older version); marking the \
+                         modes at the constant-Hertz mesh stiffness",
+                        a.file.display()
+                    );
+                }
+                opts.natural_hz = natural;
             }
             (figures::spectrum(&rec, &a.signal, &opts)?, a.out.out)
+        }
+        Command::Stiffness(a) if !a.runs.is_empty() => {
+            let recs = a
+                .runs
+                .iter()
+                .map(|f| read_record(f, ""))
+                .collect::<Result<Vec<_>>>()?;
+            let labels: Vec<String> = recs
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    a.labels
+                        .get(i)
+                        .filter(|l| !l.is_empty())
+                        .cloned()
+                        .unwrap_or_else(|| r.default_label())
+                })
+                .collect();
+            (
+                figures::mesh_stiffness_from_runs(
+                    &recs,
+                    &labels,
+                    a.cycles,
+                    a.out.title.as_deref(),
+                )?,
+                a.out.out,
+            )
         }
         Command::Stiffness(a) => {
             let cfg = load_config(a.config.config.as_deref())?;

@@ -11,7 +11,6 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tribogear::analysis::indicators::Indicators;
-use tribogear::analysis::modes::natural_modes_from_config;
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::simulate;
 use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings};
@@ -136,9 +135,6 @@ pub fn run(a: Args) -> Result<()> {
     let fp = cfg.operating.pinion_speed_rpm / 60.0;
     let z = cfg.gear.teeth_pinion;
     let f_mesh = fp * z as f64;
-    let modes = natural_modes_from_config(&cfg)?;
-    let natural: Vec<f64> =
-        modes.mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
 
     // figure 4b: mesh stiffness
     eprintln!("reproduce: mesh stiffness");
@@ -198,6 +194,29 @@ pub fn run(a: Args) -> Result<()> {
         Summary::of(&simulate(&c, Some(&map), |_, _| {})?).dte
     };
     let labels: Vec<String> = runs.iter().map(|r| r.model.to_uppercase()).collect();
+    // the mesh modes of each model's own linearisation, as its run file stores them
+    let naturals = runs
+        .iter()
+        .map(|r| {
+            let h5 = tribogear::io::h5::H5Reader::open(std::path::Path::new(&r.file))?;
+            Ok(tribogear::io::output::mesh_modes_of_run(&h5, "/", &cfg)?.0)
+        })
+        .collect::<Result<Vec<Vec<f64>>>>()?;
+    let natural = naturals[2].clone();
+    fig(
+        out,
+        "fig4b_mesh_stiffness_runs",
+        figures::mesh_stiffness_from_runs(
+            &records,
+            &labels,
+            4.0,
+            Some(&format!(
+                "Mesh stiffness under the dynamic tooth force, crack {:.0} %, {:.0} rpm",
+                100.0 * worst,
+                cfg.operating.pinion_speed_rpm
+            )),
+        ),
+    )?;
     for sig in ["dte", "z_p", "x_p"] {
         fig(
             out,
@@ -205,12 +224,16 @@ pub fn run(a: Args) -> Result<()> {
             figures::timeseries(&records[1..], &labels[1..], sig, Some(2.0), None),
         )?;
     }
-    for (r, name) in records.iter().zip(["traditional", "ddc", "tdc"]) {
+    for ((r, name), nat) in records
+        .iter()
+        .zip(["traditional", "ddc", "tdc"])
+        .zip(&naturals)
+    {
         let opts = figures::SpectrumOptions {
             fmin_hz: 0.0,
             fmax_hz: Some(4.0 * f_mesh.max(PAPER_CLUSTER_BAND_HZ.1 / 4.0)),
             log: true,
-            natural_hz: natural.clone(),
+            natural_hz: nat.clone(),
             title: Some(format!(
                 "DTE spectrum, {}, crack {worst}",
                 name.to_uppercase()

@@ -5,7 +5,6 @@
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use std::path::PathBuf;
-use tribogear::analysis::modes::natural_modes_from_config;
 use tribogear::analysis::spectrum::{amplitude_spectrum, peaks, Peak};
 use tribogear::config::Config;
 use tribogear::io::h5::H5Reader;
@@ -68,9 +67,14 @@ pub fn run(a: Args) -> Result<()> {
     }
     let x = &x[x.len() - revs * per_rev..];
     let s = amplitude_spectrum(x, 1.0 / dt);
-    let modes = natural_modes_from_config(&cfg)?;
-    let natural: Vec<f64> =
-        modes.mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
+    let (natural, stored) = tribogear::io::output::mesh_modes_of_run(&r, "/", &cfg)?;
+    if !stored {
+        eprintln!(
+            "note: {} stores no mesh modes of its model (written by an older version); labelling \
+             the modes at the constant-Hertz mesh stiffness",
+            a.file.display()
+        );
+    }
     let report = Report {
         file: a.file.display().to_string(),
         signal: a.signal.clone(),

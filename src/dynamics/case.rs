@@ -26,6 +26,9 @@ pub struct Simulation {
     pub settings: RunSettings,
     /// Mean healthy mesh stiffness used for damping and the start (N/m).
     pub k_mean_n_per_m: f64,
+    /// Mean mesh stiffness of the simulated contact model at the static load
+    /// ([`static_mesh_stiffness`], N/m): the linearisation its modes belong to.
+    pub k_model_mean_n_per_m: f64,
     /// The plant.
     pub plant: Plant,
     /// Wall time of the time loop (s).
@@ -296,10 +299,12 @@ pub fn simulate(
             integrate(plant, cs.mesh(cfg, law), settings, k_mean, b, progress)?
         }
     };
+    let k_model_mean_n_per_m = static_mesh_stiffness(cfg, model, map)?.mean_n_per_m;
     Ok(Simulation {
         record,
         settings: cs.settings,
         k_mean_n_per_m: k_mean,
+        k_model_mean_n_per_m,
         plant: cs.plant,
         wall_s,
     })

@@ -519,6 +519,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             };
             let f_pair = sign * fj + f_damp * share;
             ev.tooth_force_n[j] = f_pair;
+            ev.pair_stiffness_n_per_m[j] = kj;
             self.last_force[j] = (sl.tooth, f_pair.abs());
             if self.friction_pending {
                 let sf = self.law.surface(sl.s_m, sl.cracked, f_pair.abs())?;

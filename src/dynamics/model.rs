@@ -51,6 +51,12 @@ pub struct MeshEvaluation {
     pub h_c_m: [f64; 2],
     /// Mesh position of each pair (m; NaN when the slot is empty).
     pub s_m: [f64; 2],
+    /// Tangent stiffness dF_j/d delta of each pair under its dynamic force (N/m; eq. 10's k_e
+    /// in series form, with the film arm's share for TDC): what the integrator linearises
+    /// about. 0 for a pair that carries no load. Their sum is eq. 11's k_m (figure 4b). A
+    /// final tangent update (`advance_linear`, below the Newton tolerance) keeps the value of
+    /// the evaluation it starts from.
+    pub pair_stiffness_n_per_m: [f64; 2],
 }
 
 impl MeshEvaluation {
@@ -66,6 +72,7 @@ impl MeshEvaluation {
         mu: [0.0; 2],
         h_c_m: [0.0; 2],
         s_m: [f64::NAN; 2],
+        pair_stiffness_n_per_m: [0.0; 2],
     };
 }
 

@@ -57,6 +57,12 @@ pub struct Record {
     pub h_c: Vec<[f64; 2]>,
     /// Mesh position per slot (m; NaN when empty).
     pub s: Vec<[f64; 2]>,
+    /// Tangent stiffness of each slot's pair under its dynamic force (N/m; 0 when it carries
+    /// no load); the total mesh stiffness of figure 4(b) is their sum.
+    pub pair_stiffness: Vec<[f64; 2]>,
+    /// Load-distribution factors of eq. 13, gamma_j = F_j / F_m with F_m = F_1 + F_2 the
+    /// mesh force (1; both 0 while the teeth are apart).
+    pub ldf: Vec<[f64; 2]>,
     /// Newton iterations over all steps (transient included).
     pub newton_iterations: u64,
 }
@@ -72,6 +78,8 @@ impl Record {
             mu: Vec::with_capacity(n),
             h_c: Vec::with_capacity(n),
             s: Vec::with_capacity(n),
+            pair_stiffness: Vec::with_capacity(n),
+            ldf: Vec::with_capacity(n),
             newton_iterations: 0,
         }
     }
@@ -87,6 +95,19 @@ impl Record {
         self.mu.push(out.mesh.mu);
         self.h_c.push(out.mesh.h_c_m);
         self.s.push(out.mesh.s_m);
+        self.pair_stiffness.push(out.mesh.pair_stiffness_n_per_m);
+        let f = out.mesh.tooth_force_n;
+        let f_m = f[0] + f[1];
+        self.ldf.push(if f_m != 0.0 {
+            [f[0] / f_m, f[1] / f_m]
+        } else {
+            [0.0; 2]
+        });
+    }
+
+    /// Total mesh stiffness k_m (N/m) per step, the sum over the pairs (eq. 11).
+    pub fn mesh_stiffness(&self) -> Vec<f64> {
+        self.pair_stiffness.iter().map(|k| k[0] + k[1]).collect()
     }
 
     /// One coordinate's time series.

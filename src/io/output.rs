@@ -38,6 +38,30 @@ impl Summary {
     }
 }
 
+/// Root attribute of a simulation file: the natural frequencies (Hz) of the mesh modes of the
+/// simulated model's linearisation (modes with at least
+/// [`crate::analysis::modes::LABEL_MIN_MESH_ENERGY`] of their strain energy in the mesh).
+pub const MESH_MODES_ATTR: &str = "mesh_mode_frequencies_hz";
+
+/// The mesh-mode frequencies (Hz) a spectrum of a simulation file labels: those the file
+/// stores ([`MESH_MODES_ATTR`], the simulated model's linearisation), or, for a file written
+/// before they were stored, the modes at the constant-Hertz mesh stiffness of `cfg`. The flag
+/// says whether the stored ones were found.
+pub fn mesh_modes_of_run(
+    r: &crate::io::h5::H5Reader,
+    obj: &str,
+    cfg: &Config,
+) -> crate::Result<(Vec<f64>, bool)> {
+    match r.attr_f64_array(obj, MESH_MODES_ATTR) {
+        Ok(v) => Ok((v, true)),
+        Err(_) => Ok((
+            crate::analysis::modes::natural_modes_from_config(cfg)?
+                .mesh_frequencies_hz(crate::analysis::modes::LABEL_MIN_MESH_ENERGY),
+            false,
+        )),
+    }
+}
+
 fn pairs(v: &[[f64; 2]]) -> Vec<f64> {
     v.iter().flat_map(|x| x.iter().copied()).collect()
 }
@@ -86,6 +110,14 @@ pub fn put_record(w: &mut H5Writer, prefix: &str, r: &Record) -> Result<(), H5Er
     w.dataset_f64(&at("mu"), &pairs(&r.mu), &[n, 2], "1")?;
     w.dataset_f64(&at("h_c"), &pairs(&r.h_c), &[n, 2], "m")?;
     w.dataset_f64(&at("s"), &pairs(&r.s), &[n, 2], "m")?;
+    w.dataset_f64(
+        &at("pair_stiffness"),
+        &pairs(&r.pair_stiffness),
+        &[n, 2],
+        "N/m",
+    )?;
+    w.dataset_f64(&at("mesh_stiffness"), &r.mesh_stiffness(), &[n], "N/m")?;
+    w.dataset_f64(&at("ldf"), &pairs(&r.ldf), &[n, 2], "1")?;
     Ok(())
 }
 
@@ -108,6 +140,15 @@ pub fn write_simulation_h5(
         sim.settings.transient_revolutions,
     )?;
     w.attr_f64("/", "k_mean_n_per_m", sim.k_mean_n_per_m)?;
+    // the modes of the system this run simulated (its contact model's static mesh stiffness),
+    // so that spectra label resonances without the map
+    w.attr_f64("/", "k_model_mean_n_per_m", sim.k_model_mean_n_per_m)?;
+    w.attr_f64_array(
+        "/",
+        MESH_MODES_ATTR,
+        &crate::analysis::modes::natural_modes(&sim.plant, sim.k_model_mean_n_per_m)
+            .mesh_frequencies_hz(crate::analysis::modes::LABEL_MIN_MESH_ENERGY),
+    )?;
     put_record(&mut w, "", &sim.record)?;
     w.write_atomic(path)
 }
@@ -141,7 +182,7 @@ pub fn simulation_csv(sim: &Simulation) -> String {
     use std::fmt::Write as _;
     let r = &sim.record;
     let mut out = String::from(
-        "t_s,theta_p_rad,theta_g_rad,z_p_m,z_g_m,x_p_m,x_g_m,dte_m,mesh_force_n,tooth_force1_n,tooth_force2_n,mu1,mu2,h_c1_m,h_c2_m,s1_m,s2_m\n",
+        "t_s,theta_p_rad,theta_g_rad,z_p_m,z_g_m,x_p_m,x_g_m,dte_m,mesh_force_n,tooth_force1_n,tooth_force2_n,mu1,mu2,h_c1_m,h_c2_m,s1_m,s2_m,k1_n_per_m,k2_n_per_m,ldf1,ldf2\n",
     );
     for i in 0..r.t.len() {
         let q = r.q[i];
@@ -153,6 +194,8 @@ pub fn simulation_csv(sim: &Simulation) -> String {
             .chain(r.mu[i].iter())
             .chain(r.h_c[i].iter())
             .chain(r.s[i].iter())
+            .chain(r.pair_stiffness[i].iter())
+            .chain(r.ldf[i].iter())
         {
             let _ = write!(out, ",{v:.9e}");
         }

@@ -164,6 +164,17 @@ impl SimRecord {
         Ok(v)
     }
 
+    /// The gear pair of the stored configuration (an error if the file stores none).
+    pub fn gear_pair(&self) -> Result<crate::geometry::GearPair, PlotError> {
+        let cfg = self.config.as_ref().ok_or_else(|| {
+            PlotError::Data(format!(
+                "{}: no stored configuration (config_toml)",
+                self.source
+            ))
+        })?;
+        Ok(crate::geometry::GearPair::from_config(cfg).map_err(crate::Error::from)?)
+    }
+
     /// Pinion teeth (from the stored configuration; the paper's 42 if none is stored).
     pub fn teeth_pinion(&self) -> u32 {
         self.config

@@ -345,6 +345,144 @@ pub fn mesh_stiffness(
     ))
 }
 
+/// A run's total mesh stiffness under its dynamic tooth force and the load share of pinion
+/// tooth 0 (the cracked tooth) over a window of mesh cycles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunStiffness {
+    /// Mesh cycles from the entry of tooth 0 into contact (from -1).
+    pub cycles: Vec<f64>,
+    /// Total mesh stiffness k_m = sum of the recorded pair stiffnesses (N/m).
+    pub k_mesh_n_per_m: Vec<f64>,
+    /// Load-distribution factor gamma (eq. 13) of tooth 0's pair, 0 out of contact.
+    pub ldf_tooth0: Vec<f64>,
+}
+
+/// The window [-1, `cycles` - 1] mesh cycles around an entry of pinion tooth 0 into contact
+/// (see the body for which), read from the recorded `pair_stiffness` and `ldf`
+/// (the values the integrator used, not recomputed).
+pub fn run_stiffness(rec: &SimRecord, cycles: f64) -> Result<RunStiffness, PlotError> {
+    let pair = rec.gear_pair()?;
+    let (k, ldf, s) = (
+        rec.signal("pair_stiffness")?,
+        rec.signal("ldf")?,
+        rec.signal("s")?,
+    );
+    let omega = rpm_to_rad_s(rec.speed_rpm);
+    let z = pair.pinion.teeth as f64;
+    let (t_rev, t_mesh) = (
+        std::f64::consts::TAU / omega,
+        std::f64::consts::TAU / omega / z,
+    );
+    // tooth 0 enters at theta = omega t = 0 mod 2 pi. The window: the first entry the record
+    // holds with a cycle before it; else (a record of about one revolution) the last whole
+    // revolution, its last cycle wrapped before the entry, as the quasi-static figure does (the
+    // same samples in a periodic steady state)
+    let (t0, t_last) = (rec.t[0], rec.t[rec.t.len() - 1]);
+    let half = 0.5 * rec.dt_s;
+    let entry = ((t0 + t_mesh) / t_rev - 1e-9).ceil() * t_rev;
+    let direct = entry + (cycles - 1.0) * t_mesh <= t_last + half;
+    // the last revolution's samples: t in (t_last - t_rev, t_last]
+    let rev_from = t_last - t_rev + half;
+    if !direct && (t0 > rev_from + rec.dt_s || cycles > z) {
+        return Err(PlotError::Data(format!(
+            "{}: the record ({t0:.4} - {t_last:.4} s) does not hold {cycles} mesh cycles around \
+             an entry of the cracked tooth, nor a whole revolution ({t_rev:.4} s) with that many \
+             cycles; record more revolutions or ask for fewer cycles",
+            rec.source
+        )));
+    }
+    let tol = 1e-9 * pair.n1n2_m.max(1e-3);
+    let nc = k.columns();
+    let mut pts: Vec<(f64, f64, f64)> = Vec::new();
+    for (i, &t) in rec.t.iter().enumerate() {
+        let x = if direct {
+            (t - entry) / t_mesh
+        } else {
+            if t < rev_from {
+                continue;
+            }
+            let c = (t.rem_euclid(t_rev) / t_mesh).min(z);
+            if c > z - 1.0 {
+                c - z
+            } else {
+                c
+            }
+        };
+        if x < -1.0 - 1e-9 || x > cycles - 1.0 + 1e-9 {
+            continue;
+        }
+        let s0 = pair.tooth_position_m(0, omega * t);
+        let slot = (0..nc).find(|&c| (s.data[i * nc + c] - s0).abs() <= tol);
+        pts.push((
+            x,
+            (0..nc).map(|c| k.data[i * nc + c]).sum(),
+            slot.map_or(0.0, |c| ldf.data[i * nc + c]),
+        ));
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let out = RunStiffness {
+        cycles: pts.iter().map(|p| p.0).collect(),
+        k_mesh_n_per_m: pts.iter().map(|p| p.1).collect(),
+        ldf_tooth0: pts.iter().map(|p| p.2).collect(),
+    };
+    Ok(out)
+}
+
+/// Figure 4(b) from runs: the total mesh stiffness each run's integrator used under its dynamic
+/// tooth force, and the load share (eq. 13) of the cracked tooth's pair, over `cycles` mesh
+/// cycles from one cycle before the cracked tooth enters.
+pub fn mesh_stiffness_from_runs(
+    recs: &[SimRecord],
+    labels: &[String],
+    cycles: f64,
+    title: Option<&str>,
+) -> Result<Figure, PlotError> {
+    if recs.is_empty() {
+        return Err(PlotError::Data("no runs given".into()));
+    }
+    let mut k_series = Vec::new();
+    let mut ldf_series = Vec::new();
+    for (rec, label) in recs.iter().zip(labels) {
+        let w = run_stiffness(rec, cycles)?;
+        k_series.push(Series::line(
+            label.clone(),
+            w.cycles.clone(),
+            w.k_mesh_n_per_m.iter().map(|v| v * 1e-8).collect(),
+        ));
+        ldf_series.push(Series::line(label.clone(), w.cycles, w.ldf_tooth0));
+    }
+    let marker = vec![Marker {
+        x: 0.0,
+        label: "cracked tooth enters".into(),
+    }];
+    let panels = vec![
+        LineChart {
+            title: "(b) total mesh stiffness under the dynamic tooth force".into(),
+            x_label: "mesh cycles".into(),
+            y_label: "k_m (10⁸ N/m)".into(),
+            series: k_series,
+            markers: marker.clone(),
+            ..Default::default()
+        },
+        LineChart {
+            title: "load-distribution factor of the cracked tooth pair (eq. 13)".into(),
+            x_label: "mesh cycles".into(),
+            y_label: "γ".into(),
+            series: ldf_series,
+            markers: marker,
+            ..Default::default()
+        },
+    ];
+    let case = &recs[0];
+    let default_title = format!(
+        "Mesh stiffness from the dynamic runs, {:.0} rpm",
+        case.speed_rpm
+    );
+    let mut fig = Figure::grid(title.unwrap_or(&default_title), panels, 1);
+    fig.size = (1000, 900);
+    Ok(fig)
+}
+
 /// The cracked tooth pair along the path of contact at one crack severity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilmCurve {
@@ -436,13 +574,7 @@ pub fn film_curves_from_map(
 /// The cracked tooth pair (pinion tooth 0) in a simulated record: its first complete pass
 /// along the path of contact, with the central film h_c and |mu| of its slot.
 pub fn film_curve_from_run(rec: &SimRecord) -> Result<FilmCurve, PlotError> {
-    let cfg = rec.config.as_ref().ok_or_else(|| {
-        PlotError::Data(format!(
-            "{}: no stored configuration (config_toml)",
-            rec.source
-        ))
-    })?;
-    let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    let pair = rec.gear_pair()?;
     let omega = rpm_to_rad_s(rec.speed_rpm);
     let (s, h, mu, f) = (
         rec.signal("s")?,
