@@ -73,3 +73,39 @@ fn indicators_grow_with_crack_and_eq2_sign_check_film_lowers_the_mean_dte() {
     );
     assert!(tdc.x_p.kurtosis / tdc0.x_p.kurtosis > ddc.x_p.kurtosis / ddc0.x_p.kurtosis);
 }
+
+/// A tooth load beyond the map's largest load is a typed error carrying the load, the position
+/// and the map's limit (maps.clamp = false), not a silent extrapolation.
+#[test]
+fn pair_load_above_the_map_is_a_typed_error_with_its_numbers() {
+    use tribogear::dynamics::case::{map_law, CaseSetup};
+    use tribogear::dynamics::{ContactError, PairAt, PairLaw};
+    let mut cfg = tiny();
+    cfg.maps.clamp = false;
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let cs = CaseSetup::new(&cfg).unwrap();
+    let law = map_law(&cfg, &map, cs.table.clone(), true).unwrap();
+    let f_max = law.lookup.load_range_n().1;
+    let at = PairAt {
+        tooth: 3,
+        s_m: 0.5 * (cs.pair.s_start_m + cs.pair.s_end_m),
+        cracked: false,
+    };
+    assert!(
+        law.force(at, 1e-5).unwrap().0 < f_max,
+        "10 um is inside the map"
+    );
+    match law.force(at, 1e-3) {
+        Err(ContactError::AboveMap {
+            force_n,
+            s_m,
+            max_n,
+        }) => {
+            assert!(
+                force_n > max_n && max_n == f_max && s_m == at.s_m,
+                "{force_n} {max_n}"
+            );
+        }
+        other => panic!("expected AboveMap, got {other:?}"),
+    }
+}

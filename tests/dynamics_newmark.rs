@@ -11,13 +11,17 @@ struct LinearMesh {
 }
 
 impl MeshLaw for LinearMesh {
-    fn prepare(&mut self, _t: f64) -> Result<(), String> {
+    fn prepare(&mut self, _t: f64) -> Result<(), tribogear::dynamics::ContactError> {
         Ok(())
     }
     fn arms(&self) -> [(f64, f64); 2] {
         [(0.0, 0.0); 2]
     }
-    fn evaluate(&mut self, eps: f64, eps_dot: f64) -> Result<MeshEvaluation, String> {
+    fn evaluate(
+        &mut self,
+        eps: f64,
+        eps_dot: f64,
+    ) -> Result<MeshEvaluation, tribogear::dynamics::ContactError> {
         let mut ev = MeshEvaluation::NONE;
         ev.mesh_force_n = self.k * eps + self.c * eps_dot;
         ev.d_force_d_eps = self.k;

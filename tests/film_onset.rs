@@ -132,7 +132,12 @@ fn each_pair_obeys_its_own_deformation_coordination() {
             let (mut lo, mut hi) = (0.0, 1e-3);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
-                if law.force(p.s_m, cracked, mid).unwrap().0 < f {
+                let at = tribogear::dynamics::PairAt {
+                    tooth: p.pinion_tooth,
+                    s_m: p.s_m,
+                    cracked,
+                };
+                if law.force(at, mid).unwrap().0 < f {
                     lo = mid;
                 } else {
                     hi = mid;

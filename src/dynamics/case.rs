@@ -6,7 +6,7 @@ use super::laws::{
     mesh_damping_n_s_per_m, plant_from_config, HertzLaw, LightLoad, MapLaw, StiffnessTable,
     SurrogateFilm,
 };
-use super::mesh::{GearMesh, PairLaw};
+use super::mesh::{ContactError, GearMesh, PairAt, PairLaw};
 use super::model::{MeshLaw, Plant};
 use super::run::{run, static_start, Record, RunSettings};
 use crate::config::{Config, ContactModel};
@@ -52,7 +52,7 @@ pub enum CaseError {
     NeedsMap(ContactModel),
     /// Static load sharing failed.
     #[error("static load sharing failed: {0}")]
-    StaticSharing(String),
+    StaticSharing(#[from] SharingError),
     /// The map's pair law cannot be built.
     #[error(transparent)]
     Law(#[from] super::laws::LawError),
@@ -68,6 +68,27 @@ pub enum CaseError {
     },
 }
 
+/// Why static load sharing found no deflection.
+#[derive(Debug, thiserror::Error)]
+pub enum SharingError {
+    /// A pair law failed.
+    #[error(transparent)]
+    Contact(#[from] ContactError),
+    /// Up to 1 cm of mesh deflection the pairs carry less than the load.
+    #[error("no mesh deflection up to {max_m:e} m carries {force_n} N (the pairs carry {carried_n:e} N there)")]
+    NoDeflection {
+        /// Load asked for (N).
+        force_n: f64,
+        /// Largest deflection tried (m).
+        max_m: f64,
+        /// Load carried at that deflection (N).
+        carried_n: f64,
+    },
+    /// A map lookup for the traditional model's table failed.
+    #[error("traditional table: {0}")]
+    Map(#[from] crate::maps::MapError),
+}
+
 /// Static load sharing of `law` at pinion angle `theta`: the mesh deflection at which the pairs
 /// in contact carry `force_n` together (eqs. 12-13), and the pair forces.
 pub fn static_sharing<P: PairLaw>(
@@ -76,25 +97,38 @@ pub fn static_sharing<P: PairLaw>(
     cracked_tooth: Option<u32>,
     theta: f64,
     force_n: f64,
-) -> Result<[(f64, f64); 2], String> {
+) -> Result<[(f64, f64); 2], SharingError> {
     let pairs = pair.pairs_in_contact(theta);
-    let total = |d: f64| -> Result<([(f64, f64); 2], f64), String> {
+    let total = |d: f64| -> Result<([(f64, f64); 2], f64), ContactError> {
         let mut out = [(0.0, 0.0); 2];
         let mut sum = 0.0;
         for (o, p) in out.iter_mut().zip(pairs.iter()) {
             if let Some(p) = p {
-                *o = law.force(p.s_m, cracked_tooth == Some(p.pinion_tooth), d)?;
+                let at = PairAt {
+                    tooth: p.pinion_tooth,
+                    s_m: p.s_m,
+                    cracked: cracked_tooth == Some(p.pinion_tooth),
+                };
+                *o = law.force(at, d)?;
                 sum += o.0;
             }
         }
         Ok((out, sum))
     };
     let (mut lo, mut hi) = (0.0, 1e-6);
-    while total(hi)?.1 < force_n {
-        hi *= 2.0;
-        if hi > 1e-2 {
-            return Err(format!("no deflection carries {force_n} N"));
+    loop {
+        let carried_n = total(hi)?.1;
+        if carried_n >= force_n {
+            break;
         }
+        if hi > 1e-2 {
+            return Err(SharingError::NoDeflection {
+                force_n,
+                max_m: hi,
+                carried_n,
+            });
+        }
+        hi *= 2.0;
     }
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -118,7 +152,7 @@ fn traditional_table(
     table: &StiffnessTable,
     dry: &MapLaw,
     force_n: f64,
-) -> Result<StiffnessTable, String> {
+) -> Result<StiffnessTable, SharingError> {
     let mut healthy = Vec::new();
     let mut cracked = Vec::new();
     for s in table.positions_m() {
@@ -132,10 +166,7 @@ fn traditional_table(
                 .position(|p| p.is_some_and(|p| p.pinion_tooth == 0))
                 .unwrap_or(0);
             let f = shares[slot].0;
-            let c = dry
-                .lookup
-                .sample(f.max(dry.lookup.load_range_n().0), s)
-                .map_err(|e| e.to_string())?;
+            let c = dry.lookup.sample(f.max(dry.lookup.load_range_n().0), s)?;
             let k_li = table.k_li_n_per_m(s, crack.is_some());
             out.push(1.0 / (1.0 / k_li + c.compliance_m_per_n));
         }

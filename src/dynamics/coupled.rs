@@ -27,7 +27,7 @@
 //! contact (or its first above F_on) has no film history: it is solved steady.
 
 use super::case::{map_law, CaseError, CaseSetup};
-use super::mesh::{PairLaw, Surface};
+use super::mesh::{ContactError, PairAt, PairLaw, Surface};
 use super::model::MeshLaw;
 use super::newmark::{DynamicsError, Newmark, State};
 use super::run::{static_start, Record, RunSettings};
@@ -159,6 +159,7 @@ pub enum CheckError {
 /// Linearised contact law of one pair in the current step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PairLin {
+    tooth: u32,
     s_m: f64,
     cracked: bool,
     /// 1 / k_li (m/N)
@@ -224,33 +225,35 @@ struct CoupledLaw {
 }
 
 impl CoupledLaw {
-    fn slot(&self, s_m: f64, cracked: bool) -> Result<&PairLin, String> {
+    /// The law of pinion tooth `pair.tooth` (pairs found by identity).
+    fn slot(&self, pair: PairAt) -> Result<&PairLin, ContactError> {
         self.slots
             .iter()
             .flatten()
-            .find(|l| l.s_m == s_m && l.cracked == cracked)
-            .ok_or_else(|| {
-                format!("coupled law: no contact solution for the pair at s = {s_m:e} m")
+            .find(|l| l.tooth == pair.tooth)
+            .ok_or(ContactError::NoLaw {
+                tooth: pair.tooth,
+                s_m: pair.s_m,
             })
     }
 }
 
 impl PairLaw for CoupledLaw {
-    fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
-        Ok(self.slot(s_m, cracked)?.force(delta_m))
+    fn force(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64), ContactError> {
+        Ok(self.slot(pair)?.force(delta_m))
     }
     fn gap_datum_m(&self) -> f64 {
         self.datum_m
     }
-    fn onset_m(&self, s_m: f64, cracked: bool) -> (f64, f64) {
+    fn onset_m(&self, pair: PairAt) -> (f64, f64) {
         // before the driver sets the step's laws (its first `prepare`): no onset yet
-        self.slot(s_m, cracked)
+        self.slot(pair)
             .map(|l| (l.onset_m(), l.onset_m()))
             .unwrap_or((0.0, 0.0))
     }
-    fn surface(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<Surface, String> {
+    fn surface(&self, pair: PairAt, _force_n: f64) -> Result<Surface, ContactError> {
         if self.lubricated {
-            let l = self.slot(s_m, cracked)?;
+            let l = self.slot(pair)?;
             Ok(Surface {
                 mu: l.mu,
                 h_c_m: l.h_c_m,
@@ -261,13 +264,10 @@ impl PairLaw for CoupledLaw {
     }
     // the transient film carries its squeeze term itself; the quasi-steady diagnostic adds
     // the surrogate's damper, (k_e / k_c)^2-reduced like there
-    fn damping(&self, s_m: f64, cracked: bool, _force_n: f64) -> Result<f64, String> {
+    fn damping(&self, pair: PairAt, _force_n: f64) -> Result<f64, ContactError> {
         // the driver's first `prepare` of a step (to learn the pairs) comes before their laws
         // are set: zero there; the step's own `prepare` sees the laws
-        Ok(self
-            .slot(s_m, cracked)
-            .map(|l| l.damping_n_s_per_m)
-            .unwrap_or(0.0))
+        Ok(self.slot(pair).map(|l| l.damping_n_s_per_m).unwrap_or(0.0))
     }
 }
 
@@ -534,10 +534,12 @@ pub fn check(
         let t_new = state.t + dt;
         let mem = cmesh.memory();
         let s0 = state;
-        cmesh.prepare(t_new).map_err(|m| DynamicsError::Contact {
-            time_s: t_new,
-            message: m,
-        })?;
+        cmesh
+            .prepare(t_new)
+            .map_err(|source| DynamicsError::Contact {
+                time_s: t_new,
+                source,
+            })?;
         let pairs = cmesh.slot_pairs();
         // pairs out of mesh lose their film history
         teeth.retain(|t| pairs.iter().flatten().any(|p| p.0 == t.tooth));
@@ -576,6 +578,7 @@ pub fn check(
                 .compliance_m_per_n;
             let k_li = cs.table.k_li_n_per_m(s_m, cracked);
             let mut lin = PairLin {
+                tooth,
                 s_m,
                 cracked,
                 flex_m_per_n: 1.0 / k_li,
@@ -626,7 +629,12 @@ pub fn check(
                 .enumerate()
                 .filter_map(|(j, p)| p.map(|p| (j, p)))
                 .map(|(j, (tooth, s, cracked))| {
-                    let l = cmesh.law.slot(s, cracked).expect("set above");
+                    let at = PairAt {
+                        tooth,
+                        s_m: s,
+                        cracked,
+                    };
+                    let l = cmesh.law.slot(at).expect("set above");
                     (tooth, l.force(delta).0, out.mesh.tooth_force_n[j].abs())
                 })
                 .collect();

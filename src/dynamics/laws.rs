@@ -5,7 +5,7 @@
 //! [`HertzLaw`] is the literature's traditional TVMS: k_li in series with the constant Hertz
 //! stiffness, constant Coulomb friction, no film.
 
-use super::mesh::{FilmArm, PairLaw, Surface};
+use super::mesh::{ContactError, FilmArm, PairAt, PairLaw, Surface};
 use super::model::{Plant, NDOF};
 use crate::config::Config;
 use crate::geometry::GearPair;
@@ -96,22 +96,18 @@ pub struct HertzLaw {
 
 impl PairLaw for HertzLaw {
     #[inline]
-    fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
-        let k = 1.0 / (1.0 / self.table.k_li_n_per_m(s_m, cracked) + 1.0 / self.hertz_n_per_m);
+    fn force(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64), ContactError> {
+        let k = 1.0
+            / (1.0 / self.table.k_li_n_per_m(pair.s_m, pair.cracked) + 1.0 / self.hertz_n_per_m);
         Ok((k * delta_m, k))
     }
     #[inline]
-    fn force_curvature(
-        &self,
-        s_m: f64,
-        cracked: bool,
-        delta_m: f64,
-    ) -> Result<(f64, f64, f64), String> {
+    fn force_curvature(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64, f64), ContactError> {
         // linear in the deflection
-        self.force(s_m, cracked, delta_m).map(|(f, k)| (f, k, 0.0))
+        self.force(pair, delta_m).map(|(f, k)| (f, k, 0.0))
     }
     #[inline]
-    fn surface(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<Surface, String> {
+    fn surface(&self, _pair: PairAt, _force_n: f64) -> Result<Surface, ContactError> {
         Ok(Surface::dry(self.mu))
     }
 }
@@ -600,9 +596,9 @@ impl PairLaw for MapLaw {
     }
 
     #[inline]
-    fn onset_m(&self, s_m: f64, cracked: bool) -> (f64, f64) {
-        let (k, w) = self.lookup.position_cell(s_m);
-        let l = cracked as usize * self.np + k;
+    fn onset_m(&self, pair: PairAt) -> (f64, f64) {
+        let (k, w) = self.lookup.position_cell(pair.s_m);
+        let l = pair.cracked as usize * self.np + k;
         let (a, b) = (self.onset_m[l], self.onset_m[l + 1]);
         if w <= 0.0 {
             (a, a)
@@ -614,22 +610,16 @@ impl PairLaw for MapLaw {
     }
 
     #[inline]
-    fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String> {
-        self.force_curvature(s_m, cracked, delta_m)
-            .map(|(f, k, _)| (f, k))
+    fn force(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64), ContactError> {
+        self.force_curvature(pair, delta_m).map(|(f, k, _)| (f, k))
     }
 
     /// F(delta) by linear blending in position of the two neighbouring nodes' inverse laws
     /// (cubic Hermite in delta, so the curvature is that of the blended cubics).
     #[inline(always)]
-    fn force_curvature(
-        &self,
-        s_m: f64,
-        cracked: bool,
-        delta_m: f64,
-    ) -> Result<(f64, f64, f64), String> {
-        let (k, w) = self.lookup.position_cell(s_m);
-        let l = cracked as usize * self.np + k;
+    fn force_curvature(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64, f64), ContactError> {
+        let (k, w) = self.lookup.position_cell(pair.s_m);
+        let l = pair.cracked as usize * self.np + k;
         let inv = &self.inverse;
         if delta_m <= self.onset_m[l].min(self.onset_m[l + 1]) {
             return Ok((0.0, 0.0, 0.0));
@@ -637,23 +627,24 @@ impl PairLaw for MapLaw {
         let [(f0, d0, e0), (f1, d1, e1)] = inv.eval_pair(l, delta_m);
         let f = f0 + w * (f1 - f0);
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
-            return Err(format!(
-                "tooth load {f:e} N above the map's {:e} N (maps.clamp = false)",
-                self.f_max
-            ));
+            return Err(ContactError::AboveMap {
+                force_n: f,
+                s_m: pair.s_m,
+                max_n: self.f_max,
+            });
         }
         Ok((f, d0 + w * (d1 - d0), e0 + w * (e1 - e0)))
     }
 
     #[inline(always)]
-    fn surface(&self, s_m: f64, _cracked: bool, force_n: f64) -> Result<Surface, String> {
+    fn surface(&self, pair: PairAt, force_n: f64) -> Result<Surface, ContactError> {
         use crate::maps::lookup::{H_C, MU};
         if !self.lookup.lubricated {
             return Ok(Surface::dry(self.coulomb_mu.unwrap_or(0.0)));
         }
         // below the map's lightest load film and friction hold their edge values (outputs
         // only: the force law carries its own light-load film, see `MapLaw`)
-        let [(mu, _), (h_c, _)] = self.lookup.some(force_n, s_m, [MU, H_C]);
+        let [(mu, _), (h_c, _)] = self.lookup.some(force_n, pair.s_m, [MU, H_C]);
         Ok(Surface {
             // the map holds the signed coefficient; friction magnitude |mu| (eq. 18), or
             // the configured Coulomb one
@@ -663,28 +654,28 @@ impl PairLaw for MapLaw {
     }
 
     #[inline]
-    fn damping(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<f64, String> {
+    fn damping(&self, pair: PairAt, force_n: f64) -> Result<f64, ContactError> {
         use crate::maps::lookup::{H0, SQUEEZE};
         if !self.lookup.lubricated || self.film != SurrogateFilm::QuasiStatic {
             return Ok(0.0);
         }
         // the film damper sits in parallel with the contact spring, in series with k_li: seen
         // at the mesh deflection rate it is reduced by (k_e/k_c)^2
-        let [(_, compliance), (squeeze, _)] = self.lookup.some(force_n, s_m, [H0, SQUEEZE]);
-        let k_li = self.table.k_li_n_per_m(s_m, cracked);
+        let [(_, compliance), (squeeze, _)] = self.lookup.some(force_n, pair.s_m, [H0, SQUEEZE]);
+        let k_li = self.table.k_li_n_per_m(pair.s_m, pair.cracked);
         let ratio = compliance / (1.0 / k_li + compliance);
         Ok(squeeze * ratio * ratio)
     }
 
     #[inline(always)]
-    fn film_arm(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<FilmArm, String> {
+    fn film_arm(&self, pair: PairAt, force_n: f64) -> Result<FilmArm, ContactError> {
         if self.arms.is_empty() {
             return Ok(FilmArm::NONE);
         }
-        let (k, w) = self.lookup.position_cell(s_m);
+        let (k, w) = self.lookup.position_cell(pair.s_m);
         let (j, t) = self.lookup.load_fraction(force_n);
         let nl = self.lookup.load_nodes();
-        let l = (cracked as usize * self.np + k) * nl + j;
+        let l = (pair.cracked as usize * self.np + k) * nl + j;
         let a = &self.arms;
         let mix = |i: usize| {
             let at = |n: usize| a[n][i] + t * (a[n + 1][i] - a[n][i]);

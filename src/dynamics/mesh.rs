@@ -7,6 +7,42 @@
 use super::model::{MeshEvaluation, MeshLaw};
 use crate::geometry::GearPair;
 
+/// One tooth pair in mesh, as the mesh hands it to its [`PairLaw`]: which pinion tooth, where
+/// along the path, cracked or not. Laws that keep per-pair state (the coupled check) find it
+/// by `tooth`, not by comparing positions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairAt {
+    /// Pinion tooth index.
+    pub tooth: u32,
+    /// Mesh position s (m).
+    pub s_m: f64,
+    /// Whether this is the cracked tooth.
+    pub cracked: bool,
+}
+
+/// Why a pair law gave no answer.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ContactError {
+    /// The tooth load left the map and the map does not clamp.
+    #[error("tooth load {force_n:e} N at s = {s_m:e} m above the map's {max_n:e} N (maps.clamp = false)")]
+    AboveMap {
+        /// Load reached (N).
+        force_n: f64,
+        /// Position (m).
+        s_m: f64,
+        /// Largest tabulated load (N).
+        max_n: f64,
+    },
+    /// A law with per-pair state was asked about a pair it holds no state for.
+    #[error("no contact law set for pinion tooth {tooth} at s = {s_m:e} m")]
+    NoLaw {
+        /// Pinion tooth.
+        tooth: u32,
+        /// Position (m).
+        s_m: f64,
+    },
+}
+
 /// Force-deflection law, friction and film of one tooth pair.
 ///
 /// Deflection datum (eqs. 2 and 12 per pair). The mesh measures its deflection from
@@ -22,7 +58,7 @@ pub trait PairLaw {
     /// `s_m` carrying the mesh deflection `delta_m >= 0`; `cracked` selects the cracked tooth.
     /// The slope is the pair's equivalent stiffness k_e of eq. 10. Zero force and slope below
     /// the pair's onset.
-    fn force(&self, s_m: f64, cracked: bool, delta_m: f64) -> Result<(f64, f64), String>;
+    fn force(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64), ContactError>;
     /// eq. 2's film allowance D (m): the mesh deflection is measured from b - D. A constant of
     /// the law, at least the largest film gap at which any pair starts to carry load; 0 for a
     /// dry law.
@@ -32,34 +68,29 @@ pub trait PairLaw {
     /// The mesh deflections (m) between which the pair at `s_m` starts to carry load: zero
     /// force up to the first, positive force above the second (they differ where a law blends
     /// two position nodes with different onsets). (0, 0) for a law loaded from delta = 0.
-    fn onset_m(&self, _s_m: f64, _cracked: bool) -> (f64, f64) {
+    fn onset_m(&self, _pair: PairAt) -> (f64, f64) {
         (0.0, 0.0)
     }
     /// [`PairLaw::force`] with the curvature d2F/d delta2 (N/m^2) as a third value, for the
     /// integrator's estimate of its linearisation error; infinite (the default) where the
     /// law cannot tell, which makes the integrator evaluate every Newton iterate.
-    fn force_curvature(
-        &self,
-        s_m: f64,
-        cracked: bool,
-        delta_m: f64,
-    ) -> Result<(f64, f64, f64), String> {
-        self.force(s_m, cracked, delta_m)
+    fn force_curvature(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64, f64), ContactError> {
+        self.force(pair, delta_m)
             .map(|(f, k)| (f, k, f64::INFINITY))
     }
     /// Friction coefficient and central film thickness (m; zero when dry) at `force_n`. The mesh evaluates them once per time step,
     /// at the tooth force of the step's first Newton iterate (the Newmark predictor with the
     /// last acceleration, an O(dt^3) estimate of the new force), so the remaining iterations
     /// need only [`PairLaw::force`].
-    fn surface(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<Surface, String>;
+    fn surface(&self, pair: PairAt, force_n: f64) -> Result<Surface, ContactError>;
     /// Extra damping of the pair seen at the mesh deflection rate (N s/m), e.g. the film's
     /// quasi-static squeeze damping; zero by default.
-    fn damping(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<f64, String> {
+    fn damping(&self, _pair: PairAt, _force_n: f64) -> Result<f64, ContactError> {
         Ok(0.0)
     }
     /// The pair's film relaxation element (a Maxwell arm parallel to the pair spring);
     /// none by default.
-    fn film_arm(&self, _s_m: f64, _cracked: bool, _force_n: f64) -> Result<FilmArm, String> {
+    fn film_arm(&self, _pair: PairAt, _force_n: f64) -> Result<FilmArm, ContactError> {
         Ok(FilmArm::NONE)
     }
 }
@@ -175,6 +206,17 @@ struct Slot {
     h_c: f64,
     /// the pair law's onset deflections (m, [`PairLaw::onset_m`])
     onset: (f64, f64),
+}
+
+impl Slot {
+    #[inline(always)]
+    fn at(&self) -> PairAt {
+        PairAt {
+            tooth: self.tooth,
+            s_m: self.s_m,
+            cracked: self.cracked,
+        }
+    }
 }
 
 /// What a [`GearMesh`] carries between steps (see [`GearMesh::memory`]).
@@ -337,11 +379,11 @@ impl<P: PairLaw> GearMesh<P> {
 
     /// Load sharing at a positive deflection: forces, slopes and curvatures per slot.
     #[inline(always)]
-    fn pair_forces(&self, delta: f64) -> Result<[(f64, f64, f64); 2], String> {
+    fn pair_forces(&self, delta: f64) -> Result<[(f64, f64, f64); 2], ContactError> {
         let mut out = [(0.0, 0.0, 0.0); 2];
         for (o, slot) in out.iter_mut().zip(self.slots.iter()) {
             if let Some(sl) = slot {
-                *o = self.law.force_curvature(sl.s_m, sl.cracked, delta)?;
+                *o = self.law.force_curvature(sl.at(), delta)?;
             }
         }
         Ok(out)
@@ -359,7 +401,7 @@ fn of_tooth(memory: &[(u32, f64); 2], tooth: u32) -> f64 {
 
 impl<P: PairLaw> MeshLaw for GearMesh<P> {
     #[inline(always)]
-    fn prepare(&mut self, t_s: f64) -> Result<(), String> {
+    fn prepare(&mut self, t_s: f64) -> Result<(), ContactError> {
         let theta = self.theta0_rad + self.omega_pinion_rad_s * t_s;
         let pairs = self.pair.pairs_in_contact(theta);
         // the film arms start from the previous step's end; a first call (or a restart at an
@@ -376,9 +418,14 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                     let kin = self.pair.kinematics(p.s_m, self.omega_pinion_rad_s);
                     let cracked = self.cracked_tooth == Some(p.pinion_tooth);
                     let last = of_tooth(&self.last_force, p.pinion_tooth);
-                    let onset = self.law.onset_m(p.s_m, cracked);
+                    let at = PairAt {
+                        tooth: p.pinion_tooth,
+                        s_m: p.s_m,
+                        cracked,
+                    };
+                    let onset = self.law.onset_m(at);
                     // a pair entering contact brings an unloaded film
-                    let arm = self.law.film_arm(p.s_m, cracked, last)?;
+                    let arm = self.law.film_arm(at, last)?;
                     let arm_line = if first || arm.stiffness_n_per_m <= 0.0 {
                         (0.0, 0.0)
                     } else {
@@ -402,7 +449,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                             0.0
                         },
                         tooth: p.pinion_tooth,
-                        extra_damping: self.law.damping(p.s_m, cracked, last)?,
+                        extra_damping: self.law.damping(at, last)?,
                         arm_line,
                         mu: 0.0,
                         h_c: 0.0,
@@ -420,7 +467,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
     }
 
     #[inline(always)]
-    fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, String> {
+    fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, ContactError> {
         let mut ev = MeshEvaluation::NONE;
         for (s, slot) in ev.s_m.iter_mut().zip(self.slots.iter()) {
             if let Some(sl) = slot {
@@ -522,7 +569,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             ev.pair_stiffness_n_per_m[j] = kj;
             self.last_force[j] = (sl.tooth, f_pair.abs());
             if self.friction_pending {
-                let sf = self.law.surface(sl.s_m, sl.cracked, f_pair.abs())?;
+                let sf = self.law.surface(sl.at(), f_pair.abs())?;
                 (sl.mu, sl.h_c) = (sf.mu, sf.h_c_m);
             }
             let mu = sl.mu;

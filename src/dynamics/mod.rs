@@ -11,6 +11,6 @@ pub mod newmark;
 pub mod run;
 
 pub use linearise::{mesh_stiffness_at_load, StaticMeshStiffness};
-pub use mesh::{FilmArm, GearMesh, PairLaw, Surface};
+pub use mesh::{ContactError, FilmArm, GearMesh, PairAt, PairLaw, Surface};
 pub use model::{MeshEvaluation, MeshLaw, Plant, NDOF};
 pub use newmark::{DynamicsError, Newmark, State, StepOutput};

@@ -79,11 +79,15 @@ impl MeshEvaluation {
 /// The mesh as the integrator sees it.
 pub trait MeshLaw {
     /// Prepare for time `t_s` (contact positions, per-pair constants). Called once per step.
-    fn prepare(&mut self, t_s: f64) -> Result<(), String>;
+    fn prepare(&mut self, t_s: f64) -> Result<(), super::mesh::ContactError>;
     /// Friction arms (rho_p, rho_g) of the two slots (m), zeros for an empty slot.
     fn arms(&self) -> [(f64, f64); 2];
     /// Forces at deflection `eps_m` and its rate `eps_dot_m_s`.
-    fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, String>;
+    fn evaluate(
+        &mut self,
+        eps_m: f64,
+        eps_dot_m_s: f64,
+    ) -> Result<MeshEvaluation, super::mesh::ContactError>;
     /// Move the latest evaluation `ev` by (`d_eps`, `d_epsdot`) along its tangent, without
     /// evaluating again: the integrator's last Newton update when the linearisation error
     /// is below its tolerance. `accept` gets estimates of the Taylor remainders (N) of the

@@ -43,12 +43,12 @@ pub enum DynamicsError {
         time_s: f64,
     },
     /// The contact law failed (outside its map, solver failure, ...).
-    #[error("contact evaluation failed at t = {time_s:e} s: {message}")]
+    #[error("contact evaluation failed at t = {time_s:e} s: {source}")]
     Contact {
         /// Time (s).
         time_s: f64,
-        /// The contact law's message.
-        message: String,
+        /// What the contact law said.
+        source: super::mesh::ContactError,
     },
 }
 
@@ -147,15 +147,16 @@ impl Newmark {
     ) -> Result<MeshEvaluation, DynamicsError> {
         let eps = dot(&plant.a, &state.q);
         let eps_dot = dot(&plant.a, &state.v);
-        law.prepare(state.t).map_err(|m| DynamicsError::Contact {
-            time_s: state.t,
-            message: m,
-        })?;
+        law.prepare(state.t)
+            .map_err(|source| DynamicsError::Contact {
+                time_s: state.t,
+                source,
+            })?;
         let ev = law
             .evaluate(eps, eps_dot)
-            .map_err(|m| DynamicsError::Contact {
+            .map_err(|source| DynamicsError::Contact {
                 time_s: state.t,
-                message: m,
+                source,
             })?;
         let b = plant.friction_directions(law);
         let f = plant.generalized_force(&ev, &b);
@@ -196,10 +197,11 @@ impl Newmark {
                 + plant.m[i] * c0 * q_hat[i]
                 + plant.c[i] * (c1 * q_hat[i] - v_hat[i]);
         }
-        law.prepare(t_new).map_err(|m| DynamicsError::Contact {
-            time_s: t_new,
-            message: m,
-        })?;
+        law.prepare(t_new)
+            .map_err(|source| DynamicsError::Contact {
+                time_s: t_new,
+                source,
+            })?;
         let a = &plant.a;
         // eps_free = a . D^-1 r (a . D^-1 a is a constant of the plant)
         let mut eps_free = 0.0;
@@ -230,9 +232,9 @@ impl Newmark {
             let eps_dot = epsdot_hat + c1 * (eps - eps_hat);
             let mut ev = law
                 .evaluate(eps, eps_dot)
-                .map_err(|m| DynamicsError::Contact {
+                .map_err(|source| DynamicsError::Contact {
                     time_s: t_new,
-                    message: m,
+                    source,
                 })?;
             // d(eps_dot)/d(eps) = c1
             let dphi = ev.d_force_d_eps + c1 * ev.d_force_d_epsdot;

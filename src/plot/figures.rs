@@ -512,7 +512,7 @@ fn static_sharing(
 ) -> Result<[Share; 2], PlotError> {
     let forces =
         crate::dynamics::case::static_sharing(pair, law, cracked.then_some(0), theta, force_n)
-            .map_err(PlotError::Data)?;
+            .map_err(|e| PlotError::Data(e.to_string()))?;
     let pairs = pair.pairs_in_contact(theta);
     Ok([0, 1].map(|j| pairs[j].map(|p| (p.pinion_tooth, p.s_m, forces[j].0))))
 }
