@@ -27,14 +27,15 @@
 //! contact (or its first above F_on) has no film history: it is solved steady.
 
 use super::case::{map_law, CaseError, CaseSetup};
-use super::mesh::{ContactError, PairAt, PairLaw, Surface};
+use super::laws::MapLaw;
+use super::mesh::{ContactError, GearMesh, MeshMemory, PairAt, PairLaw, Surface};
 use super::model::MeshLaw;
-use super::newmark::{DynamicsError, Newmark, State};
-use super::run::{static_start, Record, RunSettings};
+use super::newmark::{DynamicsError, Newmark, State, StepOutput};
+use super::run::{advance, static_start, Record, RunSettings};
 use crate::config::{Config, ContactModel};
 use crate::contact::{lubricant, settings_for, solver_settings, GearContact};
 use crate::ehl::{EhlError, EhlWorkspace, Lubricant, SolverSettings, TransientState};
-use crate::maps::{ContactMap, MapLookup};
+use crate::maps::ContactMap;
 use rayon::prelude::*;
 
 /// How the coupled window treats the lubricant film.
@@ -425,144 +426,202 @@ impl ContactSolver {
     }
 }
 
-fn record_step(rec: &mut Record, state: &State, out: &super::newmark::StepOutput) {
-    rec.push(state, out);
-    rec.newton_iterations += out.iterations as u64;
+impl ToothContact {
+    /// A pair entering the mesh: no workspace, no history, no law yet.
+    fn new(tooth: u32) -> Self {
+        Self {
+            tooth,
+            ws: None,
+            probe_ws: None,
+            prev: None,
+            datum_ws: None,
+            datum_state: None,
+            lin: None,
+            fresh: false,
+            pending: None,
+        }
+    }
 }
 
-/// Run the check of `cfg` (model tdc or ddc, crack, speed from the config) over `map`.
-/// `progress(done, total)` is called after every coupled step.
-pub fn check(
-    cfg: &Config,
-    map: &ContactMap,
-    cs_settings: &CheckSettings,
-    mut progress: impl FnMut(u64, u64),
-) -> Result<CheckOutcome, CheckError> {
-    let model = cfg.simulation.model;
-    let lubricated = match model {
-        ContactModel::Tdc => true,
-        ContactModel::Ddc => false,
-        m => return Err(CheckError::Model(m)),
-    };
-    let cs = CaseSetup::new(cfg)?;
-    let b = cfg.gear.backlash_m;
-    let settings = cs.settings;
-    let dt = settings.dt_s();
-    let spm = settings.steps_per_mesh as f64;
-    let warmup = (settings.transient_steps() as f64 - cs_settings.lead_cycles * spm)
-        .max(0.0)
-        .round() as usize;
-    let window = (cs_settings.cycles * spm).round().max(1.0) as usize;
-    let plant = &cs.plant;
-    let nm = Newmark::new(plant, dt);
+/// The window both runs share: case, step, lengths, the surrogate's law.
+struct CheckCase {
+    cs: CaseSetup,
+    nm: Newmark,
+    /// time step (s)
+    dt_s: f64,
+    lubricated: bool,
+    /// start-up steps before the window, and the window's steps
+    warmup: usize,
+    window: usize,
+    law: MapLaw,
+}
 
-    // surrogate: start-up transient (discarded), then the window. Against the quasi-steady
-    // damped diagnostic the surrogate uses the same film model (the quasi-static damper), so
-    // that their gap is the maps' alone.
-    let law = if cs_settings.film
-        == (FilmModel::QuasiSteady {
-            squeeze_damper: true,
-        }) {
-        let mut qs = cfg.clone();
-        qs.dynamics.film_dynamics = crate::config::FilmDynamics::QuasiStatic;
-        map_law(&qs, map, cs.table.clone(), lubricated)?
-    } else {
-        map_law(cfg, map, cs.table.clone(), lubricated)?
-    };
-    let lookup: MapLookup = law.lookup.clone();
-    let datum_m = law.gap_datum_m();
-    let mut mesh = cs.mesh(cfg, law);
-    let mut state = static_start(plant, cs.k_mean_n_per_m, b);
-    nm.initial_acceleration(plant, &mut mesh, &mut state)?;
-    for _ in 0..warmup {
-        nm.step(plant, &mut mesh, &mut state)?;
-    }
-    let start = state;
-    let memory = mesh.memory();
-    let mut sur = WindowRun {
-        record: Record::default(),
-        wall_s: 0.0,
-        contact_solves: 0,
-        passes: window as u64,
-        film_regrids: 0,
-    };
-    let t0 = std::time::Instant::now();
-    for _ in 0..window {
-        let out = nm.step(plant, &mut mesh, &mut state)?;
-        record_step(&mut sur.record, &state, &out);
-    }
-    sur.wall_s = t0.elapsed().as_secs_f64();
-
-    // coupled: the same window from the same state
-    let solver = ContactSolver {
-        contact: GearContact::new(cfg, &cs.pair),
-        lub: lubricant(cfg),
-        base: solver_settings(cfg),
-        speed_rpm: cfg.operating.pinion_speed_rpm,
-        lubricated,
-        film: cs_settings.film,
-        regrids: std::sync::atomic::AtomicU64::new(0),
-    };
-    let damper = lubricated
-        && cs_settings.film
+impl CheckCase {
+    fn new(cfg: &Config, map: &ContactMap, settings: &CheckSettings) -> Result<Self, CheckError> {
+        let lubricated = match cfg.simulation.model {
+            ContactModel::Tdc => true,
+            ContactModel::Ddc => false,
+            m => return Err(CheckError::Model(m)),
+        };
+        let cs = CaseSetup::new(cfg)?;
+        let run = cs.settings;
+        let spm = run.steps_per_mesh as f64;
+        let warmup = (run.transient_steps() as f64 - settings.lead_cycles * spm)
+            .max(0.0)
+            .round() as usize;
+        let window = (settings.cycles * spm).round().max(1.0) as usize;
+        // against the quasi-steady damped diagnostic the surrogate uses the same film model
+        // (the quasi-static damper), so that their gap is the maps' alone
+        let law = if settings.film
             == (FilmModel::QuasiSteady {
                 squeeze_damper: true,
-            });
-    let f_max = lookup.load_range_n().1;
-    let f_on = cfg.dynamics.contact_onset_force_n;
-    let mut cmesh = cs.mesh(
-        cfg,
-        CoupledLaw {
-            slots: [None, None],
+            }) {
+            let mut qs = cfg.clone();
+            qs.dynamics.film_dynamics = crate::config::FilmDynamics::QuasiStatic;
+            map_law(&qs, map, cs.table.clone(), lubricated)?
+        } else {
+            map_law(cfg, map, cs.table.clone(), lubricated)?
+        };
+        let nm = Newmark::new(&cs.plant, run.dt_s());
+        Ok(Self {
+            cs,
+            nm,
+            dt_s: run.dt_s(),
             lubricated,
-            coulomb_mu: cfg.dynamics.dry_friction_coefficient,
-            datum_m,
-        },
-    );
-    cmesh.restore(memory);
-    let mut state = start;
-    let mut teeth: Vec<ToothContact> = Vec::new();
-    let mut cou = WindowRun {
-        record: Record::default(),
-        wall_s: 0.0,
-        contact_solves: 0,
-        passes: 0,
-        film_regrids: 0,
-    };
-    let t0 = std::time::Instant::now();
-    for step in 0..window {
-        let t_new = state.t + dt;
-        let mem = cmesh.memory();
-        let s0 = state;
-        cmesh
+            warmup,
+            window,
+            law,
+        })
+    }
+
+    /// The surrogate: start-up transient (discarded), then the window. Returns the window run
+    /// and the state and mesh memory at its start, where the coupled run starts too.
+    fn surrogate(&self, cfg: &Config) -> Result<(WindowRun, State, MeshMemory), CheckError> {
+        let (plant, nm) = (&self.cs.plant, &self.nm);
+        let mut mesh = self.cs.mesh(cfg, self.law.clone());
+        let mut state = static_start(plant, self.cs.k_mean_n_per_m, cfg.gear.backlash_m);
+        nm.initial_acceleration(plant, &mut mesh, &mut state)?;
+        advance(nm, plant, &mut mesh, &mut state, self.warmup, None, |_| {})?;
+        let (start, memory) = (state, mesh.memory());
+        let mut run = WindowRun {
+            record: Record::default(),
+            wall_s: 0.0,
+            contact_solves: 0,
+            passes: self.window as u64,
+            film_regrids: 0,
+        };
+        let t0 = std::time::Instant::now();
+        run.record.newton_iterations = advance(
+            nm,
+            plant,
+            &mut mesh,
+            &mut state,
+            self.window,
+            Some(&mut run.record),
+            |_| {},
+        )?;
+        run.wall_s = t0.elapsed().as_secs_f64();
+        Ok((run, start, memory))
+    }
+}
+
+/// The fully coupled window: every step solves each pair's contact (EHL or dry) at its force
+/// and iterates load sharing and dynamics to eq. 19's tolerance.
+struct CoupledWindow<'a> {
+    case: &'a CheckCase,
+    settings: &'a CheckSettings,
+    solver: ContactSolver,
+    mesh: GearMesh<CoupledLaw>,
+    state: State,
+    teeth: Vec<ToothContact>,
+    /// the onset force (N) and the map's largest load (N), whose compliance seeds new pairs
+    f_on_n: f64,
+    f_max_n: f64,
+    /// whether the pairs carry the quasi-static squeeze damper
+    damper: bool,
+    run: WindowRun,
+}
+
+impl<'a> CoupledWindow<'a> {
+    fn new(
+        cfg: &Config,
+        case: &'a CheckCase,
+        settings: &'a CheckSettings,
+        start: State,
+        memory: MeshMemory,
+    ) -> Self {
+        let lubricated = case.lubricated;
+        let solver = ContactSolver {
+            contact: GearContact::new(cfg, &case.cs.pair),
+            lub: lubricant(cfg),
+            base: solver_settings(cfg),
+            speed_rpm: cfg.operating.pinion_speed_rpm,
+            lubricated,
+            film: settings.film,
+            regrids: std::sync::atomic::AtomicU64::new(0),
+        };
+        let damper = lubricated
+            && settings.film
+                == (FilmModel::QuasiSteady {
+                    squeeze_damper: true,
+                });
+        let mut mesh = case.cs.mesh(
+            cfg,
+            CoupledLaw {
+                slots: [None, None],
+                lubricated,
+                coulomb_mu: cfg.dynamics.dry_friction_coefficient,
+                datum_m: case.law.gap_datum_m(),
+            },
+        );
+        mesh.restore(memory);
+        Self {
+            case,
+            settings,
+            solver,
+            mesh,
+            state: start,
+            teeth: Vec::new(),
+            f_on_n: cfg.dynamics.contact_onset_force_n,
+            f_max_n: case.law.lookup.load_range_n().1,
+            damper,
+            run: WindowRun {
+                record: Record::default(),
+                wall_s: 0.0,
+                contact_solves: 0,
+                passes: 0,
+                film_regrids: 0,
+            },
+        }
+    }
+
+    /// The pairs in mesh at `t_new` with their laws for the step: each pair's onset from an
+    /// exact steady solve at F_on, its linearisation carried over from the previous step (a
+    /// new pair: at F_on with the map's stiffest slope). Pairs leaving the mesh lose their
+    /// film history.
+    fn linearise_pairs(&mut self, t_new: f64) -> Result<PairsInMesh, CheckError> {
+        self.mesh
             .prepare(t_new)
             .map_err(|source| DynamicsError::Contact {
                 time_s: t_new,
                 source,
             })?;
-        let pairs = cmesh.slot_pairs();
-        // pairs out of mesh lose their film history
-        teeth.retain(|t| pairs.iter().flatten().any(|p| p.0 == t.tooth));
+        let pairs = self.mesh.slot_pairs();
+        self.teeth
+            .retain(|t| pairs.iter().flatten().any(|p| p.0 == t.tooth));
+        let datum_m = self.mesh.law.datum_m;
         for &(tooth, s_m, cracked) in pairs.iter().flatten() {
-            if !teeth.iter().any(|t| t.tooth == tooth) {
-                teeth.push(ToothContact {
-                    tooth,
-                    ws: None,
-                    probe_ws: None,
-                    prev: None,
-                    datum_ws: None,
-                    datum_state: None,
-                    lin: None,
-                    fresh: false,
-                    pending: None,
-                });
+            if !self.teeth.iter().any(|t| t.tooth == tooth) {
+                self.teeth.push(ToothContact::new(tooth));
             }
-            let t = teeth
+            let t = self
+                .teeth
                 .iter_mut()
                 .find(|t| t.tooth == tooth)
                 .expect("just added");
-            // the onset at this position: exact steady solve at F_on
-            let (h0_on, c_on, datum) = solver
+            let f_on = self.f_on_n;
+            let (h0_on, c_on, datum) = self
+                .solver
                 .steady(&mut t.datum_ws, t.datum_state.as_ref(), f_on, s_m)
                 .map_err(|e| CheckError::Contact {
                     time_s: t_new,
@@ -570,13 +629,16 @@ pub fn check(
                     force_n: f_on,
                     source: e,
                 })?;
-            cou.contact_solves += 1;
+            self.run.contact_solves += 1;
             t.datum_state = datum.state.clone();
-            let c_ramp = lookup
-                .sample(f_max, s_m)
+            let c_ramp = self
+                .case
+                .law
+                .lookup
+                .sample(self.f_max_n, s_m)
                 .map_err(CaseError::Map)?
                 .compliance_m_per_n;
-            let k_li = cs.table.k_li_n_per_m(s_m, cracked);
+            let k_li = self.case.cs.table.k_li_n_per_m(s_m, cracked);
             let mut lin = PairLin {
                 tooth,
                 s_m,
@@ -608,157 +670,207 @@ pub fn check(
             t.lin = Some(lin);
             t.fresh = false;
         }
+        Ok(pairs)
+    }
+
+    /// One coupling pass's contact solutions at the pair forces of the step `out` (the pairs
+    /// in parallel): each pair's film at its elastic force (deformation coordination, h0) and
+    /// at its total force incl. the mesh damper's share (film and friction, as the surrogate
+    /// evaluates them); the laws move to the new points. Returns the largest
+    /// deformation-coordination residual (relative to the pair force).
+    fn solve_contacts(
+        &mut self,
+        pairs: &PairsInMesh,
+        out: &StepOutput,
+        t_new: f64,
+    ) -> Result<f64, CheckError> {
+        let delta = self.mesh.deflection_m(out.eps_d).abs();
+        let forces: Vec<(u32, f64, f64)> = pairs
+            .iter()
+            .enumerate()
+            .filter_map(|(j, p)| p.map(|p| (j, p)))
+            .map(|(j, (tooth, s, cracked))| {
+                let at = PairAt {
+                    tooth,
+                    s_m: s,
+                    cracked,
+                };
+                let l = self.mesh.law.slot(at).expect("set by linearise_pairs");
+                (tooth, l.force(delta).0, out.mesh.tooth_force_n[j].abs())
+            })
+            .collect();
+        let (solver, damper, dt) = (&self.solver, self.damper, self.case.dt_s);
+        let results: Vec<Result<(f64, bool), CheckError>> = self
+            .teeth
+            .par_iter_mut()
+            .map(|t| {
+                let (f, f_tot) = forces
+                    .iter()
+                    .find(|x| x.0 == t.tooth)
+                    .map(|x| (x.1, x.2))
+                    .unwrap_or((0.0, 0.0));
+                solver.pass(t, f, f_tot, damper, dt, t_new)
+            })
+            .collect();
+        let mut worst: f64 = 0.0;
+        for r in results {
+            let (res, solved) = r?;
+            if solved {
+                self.run.contact_solves += 1;
+            }
+            worst = worst.max(res);
+        }
+        Ok(worst)
+    }
+
+    /// One coupled step: passes of (dynamics with the current pair laws, contact solutions)
+    /// until the pair forces and contacts agree to `force_tol`; then the film states become
+    /// the previous time level and the step is recorded.
+    fn step(&mut self) -> Result<(), CheckError> {
+        let t_new = self.state.t + self.case.dt_s;
+        let mem = self.mesh.memory();
+        let s0 = self.state;
+        let pairs = self.linearise_pairs(t_new)?;
+        let (plant, nm) = (&self.case.cs.plant, &self.case.nm);
         let mut passes = 0;
         let out = loop {
             passes += 1;
-            cmesh.restore(mem);
-            state = s0;
-            cmesh.law.slots = pairs.map(|p| {
+            self.mesh.restore(mem);
+            self.state = s0;
+            let teeth = &self.teeth;
+            self.mesh.law.slots = pairs.map(|p| {
                 p.and_then(|(tooth, _, _)| {
                     teeth.iter().find(|t| t.tooth == tooth).and_then(|t| t.lin)
                 })
             });
-            let out = nm.step(plant, &mut cmesh, &mut state)?;
-            let delta = cmesh.deflection_m(out.eps_d).abs();
-            // contact solutions at the new pair forces (the pairs in parallel)
-            // per pair: the elastic force through the contact spring (deformation
-            // coordination, h0) and the total tooth force incl. the mesh damper's share
-            // (film and friction, evaluated there as the surrogate does)
-            let forces: Vec<(u32, f64, f64)> = pairs
-                .iter()
-                .enumerate()
-                .filter_map(|(j, p)| p.map(|p| (j, p)))
-                .map(|(j, (tooth, s, cracked))| {
-                    let at = PairAt {
-                        tooth,
-                        s_m: s,
-                        cracked,
-                    };
-                    let l = cmesh.law.slot(at).expect("set above");
-                    (tooth, l.force(delta).0, out.mesh.tooth_force_n[j].abs())
-                })
-                .collect();
-            let results: Vec<Result<(f64, bool), CheckError>> = teeth
-                .par_iter_mut()
-                .map(|t| {
-                    let (f, f_tot) = forces
-                        .iter()
-                        .find(|x| x.0 == t.tooth)
-                        .map(|x| (x.1, x.2))
-                        .unwrap_or((0.0, 0.0));
-                    let lin = t.lin.expect("set for every pair in mesh");
-                    if f < lin.f_on_n {
-                        // on the ramp: the law is exact there, no film solve
-                        t.pending = None;
-                        return Ok((0.0, false));
-                    }
-                    let sol =
-                        solver
-                            .at_force(t, f, lin.s_m, dt)
-                            .map_err(|e| CheckError::Contact {
-                                time_s: t_new,
-                                s_m: lin.s_m,
-                                force_n: f,
-                                source: e,
-                            })?;
-                    // deformation-coordination residual as a force
-                    let res = (sol.h0_m - lin.approach_m(f)).abs()
-                        / (lin.flex_m_per_n + lin.c_lin_m_per_n)
-                        / f.max(lin.f_on_n);
-
-                    let mut next = lin;
-                    if t.fresh && (f - lin.f_lin_n).abs() > 1e-9 * f {
-                        let c = (sol.h0_m - lin.h0_lin_m) / (f - lin.f_lin_n);
-                        // the passes contract while |c - c_lin| < 1/k_li + c_lin and converge
-                        // fastest at the exact slope; the light-load film is far softer than
-                        // the tooth (c up to ~3/k_li at 2 % of the nominal load), so only
-                        // non-physical secants are refused
-                        if c.is_finite() && c > 0.0 && c < 1e3 * lin.flex_m_per_n {
-                            next.c_lin_m_per_n = c;
-                        }
-                    }
-                    next.f_lin_n = f;
-                    next.h0_lin_m = sol.h0_m;
-                    (next.mu, next.h_c_m) = (sol.mu, sol.h_c_m);
-                    if (f_tot - f).abs() > 1e-3 * f && f_tot >= lin.f_on_n {
-                        // the same film at the total force, from the same previous level
-                        // (own workspace, on the grid of the pair's history)
-                        if let Some(w) = &t.ws {
-                            let want = *w.settings();
-                            solver.workspace_for(&mut t.probe_ws, &want);
-                        }
-                        let mut probe = ToothContact {
-                            tooth: t.tooth,
-                            ws: t.probe_ws.take(),
-                            probe_ws: None,
-                            prev: t.prev.clone(),
-                            datum_ws: None,
-                            datum_state: None,
-                            lin: None,
-                            fresh: false,
-                            pending: None,
-                        };
-                        let at_tot = solver.at_force(&mut probe, f_tot, lin.s_m, dt);
-                        t.probe_ws = probe.ws;
-                        let at_tot = at_tot.map_err(|e| CheckError::Contact {
-                            time_s: t_new,
-                            s_m: lin.s_m,
-                            force_n: f_tot,
-                            source: e,
-                        })?;
-                        (next.mu, next.h_c_m) = (at_tot.mu, at_tot.h_c_m);
-                    }
-                    if damper {
-                        let ratio =
-                            sol.compliance_m_per_n / (lin.flex_m_per_n + sol.compliance_m_per_n);
-                        next.damping_n_s_per_m = sol.squeeze_n_s_per_m * ratio * ratio;
-                    }
-                    t.lin = Some(next);
-                    t.fresh = true;
-                    t.pending = Some(sol);
-                    Ok((res, true))
-                })
-                .collect();
-            let mut worst: f64 = 0.0;
-            for r in results {
-                let (res, solved) = r?;
-                if solved {
-                    cou.contact_solves += 1;
-                }
-                worst = worst.max(res);
-            }
-            if worst <= cs_settings.force_tol {
+            let out = nm.step(plant, &mut self.mesh, &mut self.state)?;
+            let worst = self.solve_contacts(&pairs, &out, t_new)?;
+            if worst <= self.settings.force_tol {
                 break out;
             }
-            if passes >= cs_settings.max_passes {
+            if passes >= self.settings.max_passes {
                 return Err(CheckError::NotConverged {
                     time_s: t_new,
                     passes,
                     residual: worst,
-                    tol: cs_settings.force_tol,
+                    tol: self.settings.force_tol,
                     forces: out.mesh.tooth_force_n,
                 });
             }
         };
-        cou.passes += passes as u64;
-        // commit the converged step's film states as the previous time level
-        for t in teeth.iter_mut() {
-            match t.pending.take() {
-                Some(sol) => t.prev = sol.state,
-                None => t.prev = None,
+        self.run.passes += passes as u64;
+        for t in self.teeth.iter_mut() {
+            t.prev = t.pending.take().and_then(|sol| sol.state);
+        }
+        self.run.record.push(&self.state, &out);
+        self.run.record.newton_iterations += out.iterations as u64;
+        Ok(())
+    }
+}
+
+/// (pinion tooth, mesh position (m), cracked) of the pairs in the mesh's two slots.
+type PairsInMesh = [Option<(u32, f64, bool)>; 2];
+
+impl ContactSolver {
+    /// One pair's part of a coupling pass at elastic force `f` and total force `f_tot` (N):
+    /// (residual, whether a contact was solved). On the onset ramp the law is exact and no
+    /// film is solved.
+    fn pass(
+        &self,
+        t: &mut ToothContact,
+        f: f64,
+        f_tot: f64,
+        damper: bool,
+        dt: f64,
+        t_new: f64,
+    ) -> Result<(f64, bool), CheckError> {
+        let lin = t.lin.expect("set for every pair in mesh");
+        if f < lin.f_on_n {
+            t.pending = None;
+            return Ok((0.0, false));
+        }
+        let failed = |force_n: f64| {
+            move |e| CheckError::Contact {
+                time_s: t_new,
+                s_m: lin.s_m,
+                force_n,
+                source: e,
+            }
+        };
+        let sol = self.at_force(t, f, lin.s_m, dt).map_err(failed(f))?;
+        // deformation-coordination residual as a force
+        let res = (sol.h0_m - lin.approach_m(f)).abs()
+            / (lin.flex_m_per_n + lin.c_lin_m_per_n)
+            / f.max(lin.f_on_n);
+        let mut next = lin;
+        if t.fresh && (f - lin.f_lin_n).abs() > 1e-9 * f {
+            let c = (sol.h0_m - lin.h0_lin_m) / (f - lin.f_lin_n);
+            // the passes contract while |c - c_lin| < 1/k_li + c_lin and converge fastest at
+            // the exact slope; the light-load film is far softer than the tooth (c up to
+            // ~3/k_li at 2 % of the nominal load), so only non-physical secants are refused
+            if c.is_finite() && c > 0.0 && c < 1e3 * lin.flex_m_per_n {
+                next.c_lin_m_per_n = c;
             }
         }
-        record_step(&mut cou.record, &state, &out);
-        progress(step as u64 + 1, window as u64);
+        next.f_lin_n = f;
+        next.h0_lin_m = sol.h0_m;
+        (next.mu, next.h_c_m) = (sol.mu, sol.h_c_m);
+        if (f_tot - f).abs() > 1e-3 * f && f_tot >= lin.f_on_n {
+            // the same film at the total force, from the same previous level (own workspace,
+            // on the grid of the pair's history)
+            if let Some(w) = &t.ws {
+                let want = *w.settings();
+                self.workspace_for(&mut t.probe_ws, &want);
+            }
+            let mut probe = ToothContact::new(t.tooth);
+            probe.ws = t.probe_ws.take();
+            probe.prev = t.prev.clone();
+            let at_tot = self.at_force(&mut probe, f_tot, lin.s_m, dt);
+            t.probe_ws = probe.ws;
+            let at_tot = at_tot.map_err(failed(f_tot))?;
+            (next.mu, next.h_c_m) = (at_tot.mu, at_tot.h_c_m);
+        }
+        if damper {
+            let ratio = sol.compliance_m_per_n / (lin.flex_m_per_n + sol.compliance_m_per_n);
+            next.damping_n_s_per_m = sol.squeeze_n_s_per_m * ratio * ratio;
+        }
+        t.lin = Some(next);
+        t.fresh = true;
+        t.pending = Some(sol);
+        Ok((res, true))
     }
+}
+
+/// Run the check of `cfg` (model tdc or ddc, crack, speed from the config) over `map`: the
+/// surrogate window ([`CheckCase::surrogate`]) and the same window fully coupled from the
+/// same state ([`CoupledWindow`]). `progress(done, total)` is called after every coupled
+/// step.
+pub fn check(
+    cfg: &Config,
+    map: &ContactMap,
+    cs_settings: &CheckSettings,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<CheckOutcome, CheckError> {
+    let case = CheckCase::new(cfg, map, cs_settings)?;
+    let (surrogate, start, memory) = case.surrogate(cfg)?;
+    let mut coupled = CoupledWindow::new(cfg, &case, cs_settings, start, memory);
+    let t0 = std::time::Instant::now();
+    for step in 0..case.window {
+        coupled.step()?;
+        progress(step as u64 + 1, case.window as u64);
+    }
+    let mut cou = coupled.run;
     cou.wall_s = t0.elapsed().as_secs_f64();
-    cou.film_regrids = solver.regrids.load(std::sync::atomic::Ordering::Relaxed);
+    cou.film_regrids = coupled
+        .solver
+        .regrids
+        .load(std::sync::atomic::Ordering::Relaxed);
     Ok(CheckOutcome {
-        surrogate: sur,
+        surrogate,
         coupled: cou,
-        settings,
-        warmup_steps: warmup,
-        k_mean_n_per_m: cs.k_mean_n_per_m,
+        settings: case.cs.settings,
+        warmup_steps: case.warmup,
+        k_mean_n_per_m: case.cs.k_mean_n_per_m,
     })
 }
 

@@ -133,6 +133,30 @@ pub fn static_start(plant: &Plant, k_mean_n_per_m: f64, backlash_m: f64) -> Stat
     }
 }
 
+/// Advance `state` by `n` steps of `nm`, appending each step to `record` when given; returns
+/// the Newton iterations taken. `on_step(i)` is called after step i (0-based). The one step
+/// loop of every run: [`run`], the check mode's windows.
+pub fn advance<L: MeshLaw>(
+    nm: &Newmark,
+    plant: &Plant,
+    law: &mut L,
+    state: &mut State,
+    n: usize,
+    mut record: Option<&mut Record>,
+    mut on_step: impl FnMut(usize),
+) -> Result<u64, DynamicsError> {
+    let mut iterations = 0;
+    for i in 0..n {
+        let out = nm.step(plant, law, state)?;
+        iterations += out.iterations as u64;
+        if let Some(r) = record.as_deref_mut() {
+            r.push(state, &out);
+        }
+        on_step(i);
+    }
+    Ok(iterations)
+}
+
 /// Integrate from `state` with `law`; `progress(done, total)` is called every few thousand
 /// steps (for a progress bar; pass `|_, _| {}` for none).
 pub fn run<L: MeshLaw>(
@@ -147,16 +171,16 @@ pub fn run<L: MeshLaw>(
     let (n_tr, n_rec) = (settings.transient_steps(), settings.recorded_steps());
     let total = (n_tr + n_rec) as u64;
     let mut rec = Record::with_capacity(n_rec);
-    for i in 0..n_tr + n_rec {
-        let out = nm.step(plant, law, &mut state)?;
-        rec.newton_iterations += out.iterations as u64;
-        if i >= n_tr {
-            rec.push(&state, &out);
-        }
+    let mut tick = |i: usize| {
         if i % 4096 == 0 {
             progress(i as u64, total);
         }
-    }
+    };
+    let mut iterations = advance(&nm, plant, law, &mut state, n_tr, None, &mut tick)?;
+    iterations += advance(&nm, plant, law, &mut state, n_rec, Some(&mut rec), |i| {
+        tick(n_tr + i)
+    })?;
+    rec.newton_iterations = iterations;
     progress(total, total);
     Ok(rec)
 }
