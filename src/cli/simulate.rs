@@ -40,6 +40,10 @@ pub struct Args {
     /// Recorded duration (s), rounded to whole steps.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
+    /// Operating profile (TOML `[[point]]` tables or CSV `t_s,speed_rpm,torque_n_m`;
+    /// piecewise linear): speed and torque follow it and the whole profile is recorded.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["revolutions", "duration", "speed", "torque"])]
+    profile: Option<PathBuf>,
     /// Write the recorded window as HDF5.
     #[arg(long, value_name = "FILE.h5")]
     out: Option<PathBuf>,
@@ -106,7 +110,28 @@ pub fn run(a: Args) -> Result<()> {
             positive("--duration", d)? * cfg.operating.pinion_speed_rpm / 60.0;
     }
     cfg.validate().context("command-line options")?;
-    check_memory_budget(recorded_steps(&cfg), 1.0)?;
+    let profile = a
+        .profile
+        .as_deref()
+        .map(|p| -> Result<_> {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("reading the profile {}", p.display()))?;
+            let name = p.display().to_string();
+            let prof = if p.extension().is_some_and(|e| e == "csv") {
+                tribogear::dynamics::profile::Profile::from_csv_str(&text, &name)?
+            } else {
+                tribogear::dynamics::profile::Profile::from_toml_str(&text, &name)?
+            };
+            Ok(std::sync::Arc::new(prof))
+        })
+        .transpose()?;
+    match &profile {
+        Some(p) => check_memory_budget(
+            tribogear::dynamics::case::profile_settings(&cfg, p).recorded_steps() as f64,
+            1.0,
+        )?,
+        None => check_memory_budget(recorded_steps(&cfg), 1.0)?,
+    }
     let model = cfg.simulation.model;
     let map_path = (model != ContactModel::Hertz).then(|| {
         a.maps
@@ -142,10 +167,15 @@ pub fn run(a: Args) -> Result<()> {
         )
         .expect("template"),
     );
-    let sim = simulate(&cfg, map.as_ref().map(|m| &m.0), |done, total| {
+    let progress = |done, total| {
         pb.set_length(total);
         pb.set_position(done);
-    })
+    };
+    let map_ref = map.as_ref().map(|m| &m.0);
+    let sim = match &profile {
+        None => simulate(&cfg, map_ref, progress),
+        Some(p) => tribogear::dynamics::case::simulate_profile(&cfg, map_ref, p.clone(), progress),
+    }
     .with_context(|| match &map {
         Some((_, p)) => format!("simulating model {model:?} over the map {}", p.display()),
         None => format!("simulating model {model:?}"),

@@ -8,11 +8,13 @@ use super::laws::{
 };
 use super::mesh::{ContactError, GearMesh, PairAt, PairLaw};
 use super::model::{MeshLaw, Plant};
-use super::run::{run, static_start, Record, RunSettings};
+use super::profile::Profile;
+use super::run::{run, run_profile, static_start, Record, RunSettings};
 use crate::config::{Config, ContactModel};
 use crate::geometry::{rpm_to_rad_s, GearPair};
 use crate::maps::{ContactMap, MapLookup};
 use crate::stiffness::mesh::MeshStiffness;
+use std::sync::Arc;
 
 /// Points of the structural stiffness table along the path of contact.
 pub const TABLE_POINTS: usize = 2049;
@@ -178,6 +180,7 @@ fn integrate<P: PairLaw>(
     plant: &Plant,
     mut mesh: GearMesh<P>,
     settings: &RunSettings,
+    profile: Option<&Arc<Profile>>,
     k_mean: f64,
     backlash: f64,
     progress: impl FnMut(u64, u64),
@@ -185,10 +188,38 @@ fn integrate<P: PairLaw>(
 where
     GearMesh<P>: MeshLaw,
 {
-    let start = static_start(plant, k_mean, backlash);
     let t0 = std::time::Instant::now();
-    let rec = run(plant, &mut mesh, settings, start, progress)?;
+    let rec = match profile {
+        None => {
+            let start = static_start(plant, k_mean, backlash);
+            run(plant, &mut mesh, settings, start, progress)?
+        }
+        Some(p) => {
+            // the static start under the profile's first torque
+            let mut at0 = plant.clone();
+            let tp = p.points()[0].torque_n_m;
+            at0.f_ext[0] = tp;
+            at0.f_ext[1] = tp * plant.a[1] / plant.a[0];
+            let start = static_start(&at0, k_mean, backlash);
+            mesh.follow(p.clone());
+            run_profile(plant, &mut mesh, p, settings.dt_s(), start, progress)?
+        }
+    };
     Ok((rec, t0.elapsed().as_secs_f64()))
+}
+
+/// The run settings of a profile run: the fixed step from the profile's highest mesh frequency
+/// (`simulation.steps_per_mesh` steps per mesh period there), no discarded start-up, the whole
+/// profile recorded (`revolutions` is its length in revolutions at the top speed).
+pub fn profile_settings(cfg: &Config, profile: &Profile) -> RunSettings {
+    let omega = rpm_to_rad_s(profile.speed_range_rpm().1);
+    RunSettings {
+        omega_pinion_rad_s: omega,
+        teeth_pinion: cfg.gear.teeth_pinion,
+        steps_per_mesh: cfg.simulation.steps_per_mesh,
+        transient_revolutions: 0.0,
+        revolutions: profile.duration_s() * omega / std::f64::consts::TAU,
+    }
 }
 
 /// Everything a case needs before the time loop, from the configuration: structure, plant,
@@ -296,8 +327,34 @@ pub fn simulate(
     map: Option<&ContactMap>,
     progress: impl FnMut(u64, u64),
 ) -> Result<Simulation, CaseError> {
+    simulate_with(cfg, map, None, progress)
+}
+
+/// [`simulate`] under an operating profile (`dynamics::profile`): speed and torque from the
+/// profile instead of the config's operating point, the whole profile recorded with
+/// [`profile_settings`]. The config's speed and torque set only the linearisation reported
+/// with the run.
+pub fn simulate_profile(
+    cfg: &Config,
+    map: Option<&ContactMap>,
+    profile: Arc<Profile>,
+    progress: impl FnMut(u64, u64),
+) -> Result<Simulation, CaseError> {
+    simulate_with(cfg, map, Some(profile), progress)
+}
+
+fn simulate_with(
+    cfg: &Config,
+    map: Option<&ContactMap>,
+    profile: Option<Arc<Profile>>,
+    progress: impl FnMut(u64, u64),
+) -> Result<Simulation, CaseError> {
     let model = cfg.simulation.model;
-    let cs = CaseSetup::new(cfg)?;
+    let mut cs = CaseSetup::new(cfg)?;
+    if let Some(p) = &profile {
+        cs.settings = profile_settings(cfg, p);
+    }
+    let profile = profile.as_ref();
     let (plant, settings, k_mean) = (&cs.plant, &cs.settings, cs.k_mean_n_per_m);
     let b = cfg.gear.backlash_m;
     let mu_dry = cfg.dynamics.dry_friction_coefficient;
@@ -322,12 +379,28 @@ pub fn simulate(
                     mu: mu_dry,
                 }
             };
-            integrate(plant, cs.mesh(cfg, law), settings, k_mean, b, progress)?
+            integrate(
+                plant,
+                cs.mesh(cfg, law),
+                settings,
+                profile,
+                k_mean,
+                b,
+                progress,
+            )?
         }
         ContactModel::Ddc | ContactModel::Tdc => {
             let map = map.ok_or(CaseError::NeedsMap(model))?;
             let law = map_law(cfg, map, cs.table.clone(), model == ContactModel::Tdc)?;
-            integrate(plant, cs.mesh(cfg, law), settings, k_mean, b, progress)?
+            integrate(
+                plant,
+                cs.mesh(cfg, law),
+                settings,
+                profile,
+                k_mean,
+                b,
+                progress,
+            )?
         }
     };
     let k_model_mean_n_per_m = static_mesh_stiffness(cfg, model, map)?.mean_n_per_m;

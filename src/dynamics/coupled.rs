@@ -602,9 +602,9 @@ impl<'a> CoupledWindow<'a> {
     fn linearise_pairs(&mut self, t_new: f64) -> Result<PairsInMesh, CheckError> {
         self.mesh
             .prepare(t_new)
-            .map_err(|source| DynamicsError::Contact {
+            .map_err(|cause| DynamicsError::Contact {
                 time_s: t_new,
-                source,
+                cause,
             })?;
         let pairs = self.mesh.slot_pairs();
         self.teeth

@@ -216,6 +216,8 @@ pub struct MapLaw {
     /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
     f_max: f64,
     clamps: bool,
+    /// Pinion speed the law answers for (rpm).
+    speed_rpm: f64,
 }
 
 /// What a tooth pair does below the lightest load of a map: the physics that continues the
@@ -568,6 +570,7 @@ impl MapLaw {
         Ok(Self {
             f_max,
             clamps: lookup.clamps(),
+            speed_rpm: light.speed_rpm,
             lookup,
             table,
             coulomb_mu,
@@ -593,6 +596,19 @@ impl MapLaw {
 impl PairLaw for MapLaw {
     fn gap_datum_m(&self) -> f64 {
         self.datum_m
+    }
+
+    /// The lubricated law holds one speed (the lookup's): another is refused; the dry law's
+    /// answers do not depend on speed.
+    fn set_speed_rpm(&mut self, speed_rpm: f64) -> Result<(), ContactError> {
+        if self.lookup.lubricated && (speed_rpm - self.speed_rpm).abs() > 1e-9 * self.speed_rpm {
+            return Err(ContactError::SpeedOutsideMap {
+                speed_rpm,
+                min_rpm: self.speed_rpm,
+                max_rpm: self.speed_rpm,
+            });
+        }
+        Ok(())
     }
 
     #[inline]

@@ -33,6 +33,16 @@ pub enum ContactError {
         /// Largest tabulated load (N).
         max_n: f64,
     },
+    /// A speed-dependent law was asked for a speed it does not hold.
+    #[error("pinion speed {speed_rpm} rpm outside the map's speeds [{min_rpm}, {max_rpm}] rpm")]
+    SpeedOutsideMap {
+        /// Speed asked for (rpm).
+        speed_rpm: f64,
+        /// Smallest map speed (rpm).
+        min_rpm: f64,
+        /// Largest map speed (rpm).
+        max_rpm: f64,
+    },
     /// A law with per-pair state was asked about a pair it holds no state for.
     #[error("no contact law set for pinion tooth {tooth} at s = {s_m:e} m")]
     NoLaw {
@@ -92,6 +102,11 @@ pub trait PairLaw {
     /// none by default.
     fn film_arm(&self, _pair: PairAt, _force_n: f64) -> Result<FilmArm, ContactError> {
         Ok(FilmArm::NONE)
+    }
+    /// Set the pinion speed (rpm) the law answers for (a profile run calls it every step); a
+    /// law whose answers do not depend on speed accepts any (the default).
+    fn set_speed_rpm(&mut self, _speed_rpm: f64) -> Result<(), ContactError> {
+        Ok(())
     }
 }
 
@@ -253,6 +268,9 @@ pub struct GearMesh<P> {
     pub damping_ramp_m: f64,
     /// Index of the cracked pinion tooth (None: healthy).
     pub cracked_tooth: Option<u32>,
+    /// An operating profile the rotation follows instead of the constant
+    /// `omega_pinion_rad_s` (see `dynamics::profile`), with its segment hint.
+    profile: Option<(std::sync::Arc<crate::dynamics::profile::Profile>, usize)>,
     /// The law's film allowance D of eq. 2 (m, [`PairLaw::gap_datum_m`]).
     gap_datum_m: f64,
     slots: [Option<Slot>; 2],
@@ -319,6 +337,7 @@ impl<P: PairLaw> GearMesh<P> {
             mesh_damping_n_s_per_m,
             damping_ramp_m: 1e-7,
             cracked_tooth,
+            profile: None,
             gap_datum_m: law.gap_datum_m(),
             law,
             slots: [None, None],
@@ -330,6 +349,12 @@ impl<P: PairLaw> GearMesh<P> {
             friction_pending: true,
             local: Local::default(),
         }
+    }
+
+    /// Follow `profile`: the mesh position, the kinematics and the pair law's speed from the
+    /// profile's rotation at each step (`dynamics::profile`).
+    pub fn follow(&mut self, profile: std::sync::Arc<crate::dynamics::profile::Profile>) {
+        self.profile = Some((profile, 0));
     }
 
     /// The backlash b - D (m) from which eq. 2's deflection is measured ([`PairLaw`]).
@@ -402,7 +427,16 @@ fn of_tooth(memory: &[(u32, f64); 2], tooth: u32) -> f64 {
 impl<P: PairLaw> MeshLaw for GearMesh<P> {
     #[inline(always)]
     fn prepare(&mut self, t_s: f64) -> Result<(), ContactError> {
-        let theta = self.theta0_rad + self.omega_pinion_rad_s * t_s;
+        let theta = match &mut self.profile {
+            None => self.theta0_rad + self.omega_pinion_rad_s * t_s,
+            Some((p, hint)) => {
+                let op = p.at(t_s, hint);
+                self.omega_pinion_rad_s = op.omega_rad_s;
+                self.law
+                    .set_speed_rpm(op.omega_rad_s * 60.0 / std::f64::consts::TAU)?;
+                self.theta0_rad + op.angle_rad
+            }
+        };
         let pairs = self.pair.pairs_in_contact(theta);
         // the film arms start from the previous step's end; a first call (or a restart at an
         // earlier time, a new run on the same mesh) starts them relaxed

@@ -8,6 +8,7 @@ pub mod linearise;
 pub mod mesh;
 pub mod model;
 pub mod newmark;
+pub mod profile;
 pub mod run;
 
 pub use linearise::{mesh_stiffness_at_load, StaticMeshStiffness};

@@ -43,12 +43,12 @@ pub enum DynamicsError {
         time_s: f64,
     },
     /// The contact law failed (outside its map, solver failure, ...).
-    #[error("contact evaluation failed at t = {time_s:e} s: {source}")]
+    #[error("contact evaluation failed at t = {time_s:e} s: {cause}")]
     Contact {
         /// Time (s).
         time_s: f64,
         /// What the contact law said.
-        source: super::mesh::ContactError,
+        cause: super::mesh::ContactError,
     },
 }
 
@@ -148,15 +148,15 @@ impl Newmark {
         let eps = dot(&plant.a, &state.q);
         let eps_dot = dot(&plant.a, &state.v);
         law.prepare(state.t)
-            .map_err(|source| DynamicsError::Contact {
+            .map_err(|cause| DynamicsError::Contact {
                 time_s: state.t,
-                source,
+                cause,
             })?;
         let ev = law
             .evaluate(eps, eps_dot)
-            .map_err(|source| DynamicsError::Contact {
+            .map_err(|cause| DynamicsError::Contact {
                 time_s: state.t,
-                source,
+                cause,
             })?;
         let b = plant.friction_directions(law);
         let f = plant.generalized_force(&ev, &b);
@@ -197,11 +197,10 @@ impl Newmark {
                 + plant.m[i] * c0 * q_hat[i]
                 + plant.c[i] * (c1 * q_hat[i] - v_hat[i]);
         }
-        law.prepare(t_new)
-            .map_err(|source| DynamicsError::Contact {
-                time_s: t_new,
-                source,
-            })?;
+        law.prepare(t_new).map_err(|cause| DynamicsError::Contact {
+            time_s: t_new,
+            cause,
+        })?;
         let a = &plant.a;
         // eps_free = a . D^-1 r (a . D^-1 a is a constant of the plant)
         let mut eps_free = 0.0;
@@ -232,9 +231,9 @@ impl Newmark {
             let eps_dot = epsdot_hat + c1 * (eps - eps_hat);
             let mut ev = law
                 .evaluate(eps, eps_dot)
-                .map_err(|source| DynamicsError::Contact {
+                .map_err(|cause| DynamicsError::Contact {
                     time_s: t_new,
-                    source,
+                    cause,
                 })?;
             // d(eps_dot)/d(eps) = c1
             let dphi = ev.d_force_d_eps + c1 * ev.d_force_d_epsdot;

@@ -63,6 +63,11 @@ pub struct Record {
     /// Load-distribution factors of eq. 13, gamma_j = F_j / F_m with F_m = F_1 + F_2 the
     /// mesh force (1; both 0 while the teeth are apart).
     pub ldf: Vec<[f64; 2]>,
+    /// Profile runs only (empty otherwise): the instantaneous pinion speed (rpm), pinion
+    /// torque (N m) and shaft angle theta_nom + theta_p (rad) per step.
+    pub speed_rpm: Vec<f64>,
+    pub torque_n_m: Vec<f64>,
+    pub shaft_angle_rad: Vec<f64>,
     /// Newton iterations over all steps (transient included).
     pub newton_iterations: u64,
 }
@@ -80,6 +85,9 @@ impl Record {
             s: Vec::with_capacity(n),
             pair_stiffness: Vec::with_capacity(n),
             ldf: Vec::with_capacity(n),
+            speed_rpm: Vec::new(),
+            torque_n_m: Vec::new(),
+            shaft_angle_rad: Vec::new(),
             newton_iterations: 0,
         }
     }
@@ -182,5 +190,53 @@ pub fn run<L: MeshLaw>(
     })?;
     rec.newton_iterations = iterations;
     progress(total, total);
+    Ok(rec)
+}
+
+/// Integrate a profile run from `state` (`dynamics::profile`): a fixed step `dt_s`, every step
+/// recorded with the profile's speed, torque and shaft angle, the external torques of eqs.
+/// 1a-1b set at each new time level from the profile (T_p - J_p alpha on the pinion and the
+/// balancing load on the gear). `law` must follow the same profile (`GearMesh::follow`).
+pub fn run_profile<L: MeshLaw>(
+    plant: &Plant,
+    law: &mut L,
+    profile: &crate::dynamics::profile::Profile,
+    dt_s: f64,
+    mut state: State,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<Record, DynamicsError> {
+    let n = (profile.duration_s() / dt_s).round() as usize;
+    let mut plant = plant.clone();
+    // the balancing load torque's ratio r_bg / r_bp, from the plant's own mesh direction
+    let ratio = -plant.a[1] / plant.a[0];
+    let mut hint = 0;
+    let drive = |plant: &mut Plant, t: f64, hint: &mut usize| {
+        let op = profile.at(t, hint);
+        let te = op.torque_n_m - plant.m[0] * op.alpha_rad_s2;
+        plant.f_ext[0] = te;
+        plant.f_ext[1] = -te * ratio;
+        op
+    };
+    drive(&mut plant, state.t, &mut hint);
+    let nm = Newmark::new(&plant, dt_s);
+    nm.initial_acceleration(&plant, law, &mut state)?;
+    let mut rec = Record::with_capacity(n);
+    rec.speed_rpm.reserve(n);
+    rec.torque_n_m.reserve(n);
+    rec.shaft_angle_rad.reserve(n);
+    for i in 0..n {
+        let op = drive(&mut plant, state.t + dt_s, &mut hint);
+        let out = nm.step(&plant, law, &mut state)?;
+        rec.newton_iterations += out.iterations as u64;
+        rec.push(&state, &out);
+        rec.speed_rpm
+            .push(op.omega_rad_s * 60.0 / std::f64::consts::TAU);
+        rec.torque_n_m.push(op.torque_n_m);
+        rec.shaft_angle_rad.push(op.angle_rad + state.q[0]);
+        if i % 4096 == 0 {
+            progress(i as u64, n as u64);
+        }
+    }
+    progress(n as u64, n as u64);
     Ok(rec)
 }

@@ -118,6 +118,12 @@ pub fn put_record(w: &mut H5Writer, prefix: &str, r: &Record) -> Result<(), H5Er
     )?;
     w.dataset_f64(&at("mesh_stiffness"), &r.mesh_stiffness(), &[n], "N/m")?;
     w.dataset_f64(&at("ldf"), &pairs(&r.ldf), &[n, 2], "1")?;
+    if !r.speed_rpm.is_empty() {
+        // profile runs: the operating state the run followed
+        w.dataset_f64(&at("speed"), &r.speed_rpm, &[n], "rpm")?;
+        w.dataset_f64(&at("torque"), &r.torque_n_m, &[n], "N m")?;
+        w.dataset_f64(&at("shaft_angle"), &r.shaft_angle_rad, &[n], "rad")?;
+    }
     Ok(())
 }
 
