@@ -5,7 +5,7 @@
 //! The built-in defaults are `configs/paper.toml`, compiled into the binary so that the
 //! program runs on a fresh machine with no files at all.
 
-use crate::error::ConfigError;
+use crate::error::{ConfigError, UnknownContactModel};
 use serde::{Deserialize, Serialize};
 
 /// The paper's case (Table 1 plus documented assumptions), compiled in.
@@ -52,6 +52,52 @@ pub enum ContactModel {
     Traditional,
     /// The literature's TVMS: constant Hertz contact stiffness, Coulomb friction.
     Hertz,
+}
+
+impl ContactModel {
+    /// Every model, in the order the CLI's help lists them.
+    pub const ALL: [ContactModel; 4] = [
+        ContactModel::Tdc,
+        ContactModel::Ddc,
+        ContactModel::Traditional,
+        ContactModel::Hertz,
+    ];
+
+    /// The one spelling of the model: the config value (serde's snake_case), the CLI's
+    /// `--model(s)` value, the sweep CSV's `model` column and the HDF5 `model` attribute.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactModel::Tdc => "tdc",
+            ContactModel::Ddc => "ddc",
+            ContactModel::Traditional => "traditional",
+            ContactModel::Hertz => "hertz",
+        }
+    }
+
+    /// The valid names, comma separated (for error messages and help texts).
+    pub fn names() -> String {
+        Self::ALL.map(Self::name).join(", ")
+    }
+}
+
+impl std::fmt::Display for ContactModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // `pad`, not `write_str`: table columns format the name with a width
+        f.pad(self.name())
+    }
+}
+
+impl std::str::FromStr for ContactModel {
+    type Err = UnknownContactModel;
+
+    /// The [`ContactModel::name`] of a model, surrounding blanks ignored.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let s = s.trim();
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| UnknownContactModel { value: s.into() })
+    }
 }
 
 /// Time integration settings.
@@ -792,5 +838,22 @@ mod tests {
         assert_eq!(c.hash_hex(), c2.hash_hex());
         let round = Config::from_toml_str(&c.canonical_toml(), "round trip").unwrap();
         assert_eq!(c, round);
+    }
+
+    /// The printed and parsed name is serde's config spelling, for every model, and an
+    /// unknown name is refused naming it and the valid ones.
+    #[test]
+    fn contact_model_name_is_the_config_spelling() {
+        for m in ContactModel::ALL {
+            let json = serde_json::to_string(&m).unwrap();
+            assert_eq!(json, format!("\"{m}\""));
+            assert_eq!(format!(" {m} ").parse::<ContactModel>(), Ok(m));
+        }
+        assert_eq!(format!("{:>6}|", ContactModel::Ddc), "   ddc|");
+        let e = "Tdc".parse::<ContactModel>().unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "unknown model `Tdc` (valid: tdc, ddc, traditional, hertz)"
+        );
     }
 }

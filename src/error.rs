@@ -35,6 +35,17 @@ pub enum ConfigError {
     },
 }
 
+/// A contact model name that is none of [`crate::config::ContactModel::ALL`].
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error(
+    "unknown model `{value}` (valid: {})",
+    crate::config::ContactModel::names()
+)]
+pub struct UnknownContactModel {
+    /// The name given (trimmed).
+    pub value: String,
+}
+
 /// Gear geometry that cannot be meshed as modelled.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum GeometryError {

@@ -21,8 +21,8 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     maps: Option<PathBuf>,
     /// Contact model compared (default: tdc).
-    #[arg(long, value_enum, default_value = "tdc")]
-    model: ModelArg,
+    #[arg(long, value_parser = super::model_arg(&[ContactModel::Tdc, ContactModel::Ddc]), default_value = "tdc")]
+    model: ContactModel,
     /// Crack severity (overrides crack.severity).
     #[arg(long, value_name = "X")]
     crack: Option<f64>,
@@ -51,12 +51,6 @@ pub struct Args {
     /// Print one JSON object to stdout.
     #[arg(long)]
     json: bool,
-}
-
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-enum ModelArg {
-    Tdc,
-    Ddc,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -120,10 +114,7 @@ struct Report {
 
 pub fn run(a: Args) -> Result<()> {
     let mut cfg = load_config(a.config.config.as_deref())?;
-    cfg.simulation.model = match a.model {
-        ModelArg::Tdc => ContactModel::Tdc,
-        ModelArg::Ddc => ContactModel::Ddc,
-    };
+    cfg.simulation.model = a.model;
     if let Some(x) = a.crack {
         cfg.crack.severity = x;
     }
@@ -195,7 +186,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let (s, c) = (Side::of(&out.surrogate), Side::of(&out.coupled));
     let report = Report {
-        model: format!("{:?}", cfg.simulation.model).to_lowercase(),
+        model: cfg.simulation.model.to_string(),
         crack: cfg.crack.severity,
         speed_rpm: cfg.operating.pinion_speed_rpm,
         cycles: a.cycles,

@@ -16,7 +16,7 @@ mod sweep;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
-use tribogear::config::Config;
+use tribogear::config::{Config, ContactModel};
 
 /// Tribo-dynamics of a spur gear pair with a cracked pinion tooth running in oil.
 #[derive(Debug, Parser)]
@@ -63,6 +63,16 @@ const GIB: f64 = (1u64 << 30) as f64;
 pub fn read_map(path: &Path) -> Result<tribogear::maps::ContactMap> {
     tribogear::maps::ContactMap::read_with(path, !globals().skip_map_checksums)
         .with_context(|| format!("reading map {}", path.display()))
+}
+
+/// clap parser of a `--model` value among `models`: their names listed in the help as the
+/// possible values, parsed by `ContactModel`'s `FromStr` (the one spelling of a model).
+fn model_arg(
+    models: &'static [ContactModel],
+) -> impl clap::builder::TypedValueParser<Value = ContactModel> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(models.iter().map(|m| m.name()))
+        .map(|s| s.parse::<ContactModel>().expect("a listed name parses"))
 }
 
 /// `v` of the option `name` when it is a finite number > 0.

@@ -29,7 +29,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let cfg = load_config(a.config.config.as_deref())?;
     let model = match &a.model {
-        Some(m) => super::sweep::model(m)?,
+        Some(m) => m.parse()?,
         None => cfg.simulation.model,
     };
     let map = if model == ContactModel::Hertz {
@@ -39,7 +39,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let stiffness = static_mesh_stiffness(&cfg, model, map.as_ref())?;
     let lin = linearisation(&cfg, &stiffness)?;
-    let name = format!("{model:?}").to_lowercase();
+    let name = model.name();
     if a.json {
         let mut v = serde_json::to_value(&lin)?;
         v["model"] = serde_json::json!(name);

@@ -89,10 +89,6 @@ struct StudySummary {
     check: Option<CheckSummary>,
 }
 
-fn model_name(m: ContactModel) -> String {
-    format!("{m:?}").to_lowercase()
-}
-
 fn fig(out: &Path, name: &str, f: Result<plot::Figure, plot::PlotError>) -> Result<()> {
     let f = f.with_context(|| format!("figure {name}"))?;
     plot::figure(&f, &out.join("figures").join(name)).with_context(|| format!("drawing {name}"))?;
@@ -174,12 +170,12 @@ pub fn run(a: Args) -> Result<()> {
         let sim = simulate(&c, Some(&map), |_, _| {})?;
         let file = out
             .join("data")
-            .join(format!("run_{}_{worst}.h5", model_name(m)));
+            .join(format!("run_{}_{worst}.h5", m.name()));
         write_simulation_h5(&file, &c, &sim, &hash)?;
         let s = Summary::of(&sim);
         let spec = revolution_spectrum(&sim.record.dte, sim.settings.dt_s(), fp);
         runs.push(ModelRun {
-            model: model_name(m),
+            model: m.to_string(),
             crack: worst,
             dte: s.dte,
             z_p: s.z_p,

@@ -22,8 +22,8 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     maps: Option<PathBuf>,
     /// Contact model (default: simulation.model of the config).
-    #[arg(long, value_enum)]
-    model: Option<ModelArg>,
+    #[arg(long, value_parser = super::model_arg(&ContactModel::ALL))]
+    model: Option<ContactModel>,
     /// Crack severity (overrides crack.severity).
     #[arg(long, value_name = "X")]
     crack: Option<f64>,
@@ -51,14 +51,6 @@ pub struct Args {
     json: bool,
 }
 
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-enum ModelArg {
-    Tdc,
-    Ddc,
-    Traditional,
-    Hertz,
-}
-
 #[derive(Serialize)]
 struct Report {
     model: String,
@@ -82,12 +74,7 @@ struct Report {
 pub fn run(a: Args) -> Result<()> {
     let mut cfg = load_config(a.config.config.as_deref())?;
     if let Some(m) = a.model {
-        cfg.simulation.model = match m {
-            ModelArg::Tdc => ContactModel::Tdc,
-            ModelArg::Ddc => ContactModel::Ddc,
-            ModelArg::Traditional => ContactModel::Traditional,
-            ModelArg::Hertz => ContactModel::Hertz,
-        };
+        cfg.simulation.model = m;
     }
     if let Some(x) = a.crack {
         cfg.crack.severity = x;
@@ -166,7 +153,7 @@ pub fn run(a: Args) -> Result<()> {
     let sum = Summary::of(&sim);
     let steps = sim.settings.transient_steps() + sim.settings.recorded_steps();
     let report = Report {
-        model: format!("{model:?}").to_lowercase(),
+        model: model.to_string(),
         crack: cfg.crack.severity,
         speed_rpm: cfg.operating.pinion_speed_rpm,
         torque_n_m: cfg.operating.pinion_torque_n_m,

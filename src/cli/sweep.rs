@@ -66,16 +66,6 @@ pub struct Row {
     pub x_p_kurtosis: f64,
 }
 
-pub fn model(name: &str) -> Result<ContactModel> {
-    Ok(match name.trim() {
-        "tdc" => ContactModel::Tdc,
-        "ddc" => ContactModel::Ddc,
-        "traditional" => ContactModel::Traditional,
-        "hertz" => ContactModel::Hertz,
-        other => bail!("unknown model `{other}` (valid: tdc, ddc, traditional, hertz)"),
-    })
-}
-
 pub fn to_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "case,model,crack,speed_rpm,dte_rms_m,dte_kurtosis,dte_peak_to_peak_m,z_p_rms_m,z_p_kurtosis,x_p_rms_m,x_p_kurtosis\n",
@@ -199,7 +189,11 @@ pub fn run(a: Args) -> Result<()> {
         return emit(&rows, &a);
     }
     let cfg = load_config(a.config.config.as_deref())?;
-    let models: Vec<ContactModel> = a.models.iter().map(|m| model(m)).collect::<Result<_>>()?;
+    let models: Vec<ContactModel> = a
+        .models
+        .iter()
+        .map(|m| m.parse())
+        .collect::<Result<_, _>>()?;
     let speeds = if a.speeds.is_empty() {
         vec![cfg.operating.pinion_speed_rpm]
     } else {
@@ -267,7 +261,7 @@ pub fn run_cases(
             let s = Summary::of(&sim);
             Ok(Row {
                 case,
-                model: format!("{m:?}").to_lowercase(),
+                model: m.to_string(),
                 crack,
                 speed_rpm: speed,
                 dte_rms: s.dte.rms,

@@ -51,11 +51,7 @@ pub fn put_provenance(w: &mut H5Writer, cfg: &Config, map_hash: &str) -> Result<
     w.attr_str("/", "config_toml", &prov.config_toml)?;
     w.attr_str("/", "config_hash", &prov.config_hash)?;
     w.attr_str("/", "map_physics_hash", map_hash)?;
-    w.attr_str(
-        "/",
-        "model",
-        &format!("{:?}", cfg.simulation.model).to_lowercase(),
-    )?;
+    w.attr_str("/", "model", cfg.simulation.model.name())?;
     w.attr_f64("/", "crack", cfg.crack.severity)?;
     w.attr_f64("/", "speed_rpm", cfg.operating.pinion_speed_rpm)?;
     w.attr_f64("/", "torque_n_m", cfg.operating.pinion_torque_n_m)?;
