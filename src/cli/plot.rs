@@ -297,7 +297,7 @@ pub fn run(c: Command) -> Result<()> {
         Command::Indicators(a) => {
             let text = std::fs::read_to_string(&a.file)
                 .with_context(|| format!("cannot read {}", a.file.display()))?;
-            let rows = plot::read_sweep_csv(&text)
+            let rows = tribogear::study::sweep::read_csv(&text)
                 .with_context(|| format!("reading {}", a.file.display()))?;
             (
                 figures::indicators(&rows, a.out.title.as_deref())?,

@@ -4,7 +4,7 @@
 //! paper next to what this program gets.
 
 use super::maps::load_or_build_map;
-use super::sweep::{run_cases, to_csv, Row};
+use super::sweep::run_cases;
 use super::{load_config, ConfigArg};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
@@ -16,8 +16,9 @@ use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::simulate;
 use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings};
 use tribogear::io::output::{write_check_h5, write_simulation_h5, Summary};
-use tribogear::plot::{self, data::read_sweep_csv, figures, SimRecord};
+use tribogear::plot::{self, figures, SimRecord};
 use tribogear::stiffness::mesh::MeshStiffness;
+use tribogear::study::sweep::{self, SweepRow};
 use tribogear::study::{amplitude_at, cluster, revolution_spectrum, Cluster};
 
 #[derive(Debug, clap::Args)]
@@ -85,7 +86,7 @@ struct StudySummary {
     /// (`dynamics.film_dynamics = "quasi-static"`) instead of the relaxing film.
     tdc_quasi_static_dte: Indicators,
     cluster: Option<Cluster>,
-    sweep: Vec<Row>,
+    sweep: Vec<SweepRow>,
     check: Option<CheckSummary>,
 }
 
@@ -274,24 +275,19 @@ pub fn run(a: Args) -> Result<()> {
 
     // figure 9: the indicator study
     eprintln!("reproduce: indicator sweep");
-    let mut cases = Vec::new();
-    for m in [
-        ContactModel::Traditional,
-        ContactModel::Ddc,
-        ContactModel::Tdc,
-    ] {
-        for &c in &cracks {
-            cases.push((cases.len(), m, c, cfg.operating.pinion_speed_rpm));
-        }
-    }
+    let cases = sweep::grid(
+        &[
+            ContactModel::Traditional,
+            ContactModel::Ddc,
+            ContactModel::Tdc,
+        ],
+        &cracks,
+        &[cfg.operating.pinion_speed_rpm],
+    );
     let rows = run_cases(&cfg, Some(&map), &cases, None)?;
-    let csv = to_csv(&rows);
+    let csv = sweep::to_csv(&rows);
     tribogear::io::write_atomic(&out.join("data").join("sweep.csv"), csv.as_bytes())?;
-    fig(
-        out,
-        "fig9_indicators",
-        figures::indicators(&read_sweep_csv(&csv)?, None),
-    )?;
+    fig(out, "fig9_indicators", figures::indicators(&rows, None))?;
 
     // check mode on the worst case
     let check_summary = if a.check_cycles > 0.0 {
@@ -399,12 +395,14 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
     let um = |x: f64| x * 1e6;
     let run = |m: &str| s.runs.iter().find(|r| r.model == m).expect("all three run");
     let (tra, ddc, tdc) = (run("traditional"), run("ddc"), run("tdc"));
-    let rows = |m: &str| -> Vec<&Row> { s.sweep.iter().filter(|r| r.model == m).collect() };
-    let rising = |m: &str, f: fn(&Row) -> f64| {
+    let rows =
+        |m: &str| -> Vec<&SweepRow> { s.sweep.iter().filter(|r| r.model.name() == m).collect() };
+    let rising = |m: &str, f: fn(&SweepRow) -> f64| {
         let r = rows(m);
         r.len() > 1 && f(r[r.len() - 1]) > f(r[0])
     };
-    let monotone = |m: &str, f: fn(&Row) -> f64| rows(m).windows(2).all(|w| f(w[1]) >= f(w[0]));
+    let monotone =
+        |m: &str, f: fn(&SweepRow) -> f64| rows(m).windows(2).all(|w| f(w[1]) >= f(w[0]));
     let mut o = String::new();
     let _ = writeln!(o, "# tribogear: the paper's study reproduced\n");
     let _ = writeln!(
@@ -420,7 +418,7 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
         cfg.operating.pinion_torque_n_m,
         s.sweep
             .iter()
-            .filter(|r| r.model == "tdc")
+            .filter(|r| r.model == ContactModel::Tdc)
             .map(|r| r.crack)
             .collect::<Vec<_>>()
     );
@@ -502,13 +500,13 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
             o,
             "| RMS and kurtosis of the DTE rise with the crack, {} (fig. 9a) | rising | RMS {:.3} -> {:.3} um, kurtosis {:.3} -> {:.3}; monotone: {} / {} | {} |",
             m.to_uppercase(),
-            um(rows(m)[0].dte_rms),
-            um(rows(m).last().expect("rows").dte_rms),
+            um(rows(m)[0].dte_rms_m),
+            um(rows(m).last().expect("rows").dte_rms_m),
             rows(m)[0].dte_kurtosis,
             rows(m).last().expect("rows").dte_kurtosis,
-            monotone(m, |r| r.dte_rms),
+            monotone(m, |r| r.dte_rms_m),
             monotone(m, |r| r.dte_kurtosis),
-            yes(rising(m, |r| r.dte_rms) && rising(m, |r| r.dte_kurtosis))
+            yes(rising(m, |r| r.dte_rms_m) && rising(m, |r| r.dte_kurtosis))
         );
     }
     let last = |m: &str| *rows(m).last().expect("rows");
@@ -517,36 +515,36 @@ fn report(cfg: &Config, s: &StudySummary, worst: f64) -> String {
         o,
         "| Lubrication lowers the DTE and z_p indicators slightly (figs. 9a, 9c), {:.0} % crack | TDC < DDC | DTE RMS {:.3} vs {:.3} um, z_p RMS {:.3} vs {:.3} um | {} |",
         worst * 100.0,
-        um(t.dte_rms),
-        um(d.dte_rms),
-        um(t.z_p_rms),
-        um(d.z_p_rms),
-        yes(t.dte_rms < d.dte_rms && t.z_p_rms < d.z_p_rms)
+        um(t.dte_rms_m),
+        um(d.dte_rms_m),
+        um(t.z_p_rms_m),
+        um(d.z_p_rms_m),
+        yes(t.dte_rms_m < d.dte_rms_m && t.z_p_rms_m < d.z_p_rms_m)
     );
     let _ = writeln!(
         o,
         "| Off-line-of-action indicators higher with lubrication (fig. 9b, abstract) | TDC > DDC | x_p RMS {:.4} vs {:.4} um, kurtosis {:.3} vs {:.3} | {} |",
-        um(t.x_p_rms),
-        um(d.x_p_rms),
+        um(t.x_p_rms_m),
+        um(d.x_p_rms_m),
         t.x_p_kurtosis,
         d.x_p_kurtosis,
-        yes(t.x_p_rms > d.x_p_rms && t.x_p_kurtosis > d.x_p_kurtosis)
+        yes(t.x_p_rms_m > d.x_p_rms_m && t.x_p_kurtosis > d.x_p_kurtosis)
     );
     let _ = writeln!(
         o,
         "| x_p indicators rise with the crack, TDC (fig. 9b) | rising | RMS {:.4} -> {:.4} um, kurtosis {:.3} -> {:.3} | {} |",
-        um(rows("tdc")[0].x_p_rms),
-        um(t.x_p_rms),
+        um(rows("tdc")[0].x_p_rms_m),
+        um(t.x_p_rms_m),
         rows("tdc")[0].x_p_kurtosis,
         t.x_p_kurtosis,
-        yes(rising("tdc", |r| r.x_p_rms) && rising("tdc", |r| r.x_p_kurtosis))
+        yes(rising("tdc", |r| r.x_p_rms_m) && rising("tdc", |r| r.x_p_kurtosis))
     );
     let _ = writeln!(
         o,
         "| z_p indicators smaller than the DTE's (bearings stiffer than the mesh) | z_p < DTE | RMS {:.3} vs {:.3} um | {} |",
-        um(t.z_p_rms),
-        um(t.dte_rms),
-        yes(t.z_p_rms < t.dte_rms)
+        um(t.z_p_rms_m),
+        um(t.dte_rms_m),
+        yes(t.z_p_rms_m < t.dte_rms_m)
     );
     let q = &s.tdc_quasi_static_dte;
     let _ = writeln!(

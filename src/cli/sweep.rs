@@ -4,13 +4,10 @@
 use super::maps::load_or_build_map;
 use super::{load_config, ConfigArg};
 use anyhow::{bail, Context, Result};
-use indicatif::{ParallelProgressIterator, ProgressBar};
-use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use indicatif::ProgressBar;
 use std::path::PathBuf;
 use tribogear::config::ContactModel;
-use tribogear::dynamics::case::simulate;
-use tribogear::io::output::Summary;
+use tribogear::study::sweep::{self, SweepRow};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
@@ -50,76 +47,9 @@ pub struct Args {
     json: bool,
 }
 
-/// One row of the study.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Row {
-    pub case: usize,
-    pub model: String,
-    pub crack: f64,
-    pub speed_rpm: f64,
-    pub dte_rms: f64,
-    pub dte_kurtosis: f64,
-    pub dte_peak_to_peak: f64,
-    pub z_p_rms: f64,
-    pub z_p_kurtosis: f64,
-    pub x_p_rms: f64,
-    pub x_p_kurtosis: f64,
-}
-
-pub fn to_csv(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "case,model,crack,speed_rpm,dte_rms_m,dte_kurtosis,dte_peak_to_peak_m,z_p_rms_m,z_p_kurtosis,x_p_rms_m,x_p_kurtosis\n",
-    );
-    for r in rows {
-        s.push_str(&format!(
-            "{},{},{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e}\n",
-            r.case,
-            r.model,
-            r.crack,
-            r.speed_rpm,
-            r.dte_rms,
-            r.dte_kurtosis,
-            r.dte_peak_to_peak,
-            r.z_p_rms,
-            r.z_p_kurtosis,
-            r.x_p_rms,
-            r.x_p_kurtosis
-        ));
-    }
-    s
-}
-
-fn from_csv(text: &str) -> Result<Vec<Row>> {
-    let mut rows = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 11 {
-            bail!("line {}: expected 11 fields, found {}", i + 1, f.len());
-        }
-        let num = |k: usize| -> Result<f64> {
-            f[k].parse()
-                .with_context(|| format!("line {}: field {}", i + 1, k + 1))
-        };
-        rows.push(Row {
-            case: f[0].parse()?,
-            model: f[1].to_string(),
-            crack: num(2)?,
-            speed_rpm: num(3)?,
-            dte_rms: num(4)?,
-            dte_kurtosis: num(5)?,
-            dte_peak_to_peak: num(6)?,
-            z_p_rms: num(7)?,
-            z_p_kurtosis: num(8)?,
-            x_p_rms: num(9)?,
-            x_p_kurtosis: num(10)?,
-        });
-    }
-    Ok(rows)
-}
-
-fn emit(rows: &[Row], a: &Args) -> Result<()> {
+fn emit(rows: &[SweepRow], a: &Args) -> Result<()> {
     if let Some(p) = &a.out {
-        tribogear::io::write_atomic(p, to_csv(rows).as_bytes())
+        tribogear::io::write_atomic(p, sweep::to_csv(rows).as_bytes())
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if a.json {
@@ -145,7 +75,7 @@ fn emit(rows: &[Row], a: &Args) -> Result<()> {
         for r in rows {
             println!(
                 "{:>5} {:>12} {:>6.2} {:>7.0} {:>8.4}um {:>8.3} {:>8.3}um {:>8.4}um {:>8.3} {:>8.4}um {:>8.3}",
-                r.case, r.model, r.crack, r.speed_rpm, r.dte_rms * 1e6, r.dte_kurtosis, r.dte_peak_to_peak * 1e6, r.z_p_rms * 1e6, r.z_p_kurtosis, r.x_p_rms * 1e6, r.x_p_kurtosis
+                r.case, r.model, r.crack, r.speed_rpm, r.dte_rms_m * 1e6, r.dte_kurtosis, r.dte_peak_to_peak_m * 1e6, r.z_p_rms_m * 1e6, r.z_p_kurtosis, r.x_p_rms_m * 1e6, r.x_p_kurtosis
             );
         }
     }
@@ -167,25 +97,16 @@ pub fn run(a: Args) -> Result<()> {
         super::positive("--revolutions", r)?;
     }
     if !a.merge.is_empty() {
-        let mut rows = Vec::new();
-        for p in &a.merge {
-            rows.extend(from_csv(
-                &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-            )?);
-        }
-        rows.sort_by_key(|r| r.case);
-        if rows.windows(2).any(|w| w[0].case == w[1].case) {
-            bail!("the parts overlap (a case appears twice)");
-        }
-        if let Some(last) = rows.last() {
-            if last.case + 1 != rows.len() {
-                bail!(
-                    "the parts are incomplete: {} of {} cases",
-                    rows.len(),
-                    last.case + 1
-                );
-            }
-        }
+        let parts = a
+            .merge
+            .iter()
+            .map(|p| {
+                let text = std::fs::read_to_string(p)
+                    .with_context(|| format!("reading {}", p.display()))?;
+                sweep::read_csv(&text).with_context(|| format!("reading {}", p.display()))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let rows = sweep::merge(parts)?;
         return emit(&rows, &a);
     }
     let cfg = load_config(a.config.config.as_deref())?;
@@ -199,21 +120,14 @@ pub fn run(a: Args) -> Result<()> {
     } else {
         a.speeds.clone()
     };
-    let mut cases = Vec::new();
-    for &m in &models {
-        for &c in &a.cracks {
-            for &v in &speeds {
-                cases.push((cases.len(), m, c, v));
-            }
-        }
-    }
+    let mut cases = sweep::grid(&models, &a.cracks, &speeds);
     if let Some(sh) = &a.shard {
         let (i, n) = sh.split_once('/').context("--shard must look like I/N")?;
         let (i, n): (usize, usize) = (i.trim().parse()?, n.trim().parse()?);
         if n == 0 || i == 0 || i > n {
             bail!("--shard {sh}: need 1 <= I <= N");
         }
-        cases.retain(|c| c.0 % n == i - 1);
+        cases = sweep::shard(cases, i, n);
     }
     // the cases run in parallel, each with its record
     let mut longest = cfg.clone();
@@ -235,43 +149,15 @@ pub fn run(a: Args) -> Result<()> {
     emit(&rows, &a)
 }
 
-/// Run sweep cases `(case index, model, crack, speed)` in parallel with a progress bar
-/// (stderr); `revolutions` overrides the recorded window. Shared with `reproduce`.
+/// [`sweep::run_cases`] with a progress bar on stderr. Shared with `reproduce`.
 pub fn run_cases(
     cfg: &tribogear::config::Config,
     map: Option<&tribogear::maps::ContactMap>,
-    cases: &[(usize, ContactModel, f64, f64)],
+    cases: &[sweep::SweepCase],
     revolutions: Option<f64>,
-) -> Result<Vec<Row>> {
+) -> Result<Vec<SweepRow>> {
     let pb = ProgressBar::new(cases.len() as u64);
-    cases
-        .par_iter()
-        .progress_with(pb)
-        .map(|&(case, m, crack, speed)| -> Result<Row> {
-            let mut c = cfg.clone();
-            c.simulation.model = m;
-            c.crack.severity = crack;
-            c.operating.pinion_speed_rpm = speed;
-            if let Some(r) = revolutions {
-                c.simulation.revolutions = r;
-            }
-            c.validate().with_context(|| format!("case {case}"))?;
-            let sim = simulate(&c, map, |_, _| {})
-                .with_context(|| format!("case {case}: {m:?}, crack {crack}, {speed} rpm"))?;
-            let s = Summary::of(&sim);
-            Ok(Row {
-                case,
-                model: m.to_string(),
-                crack,
-                speed_rpm: speed,
-                dte_rms: s.dte.rms,
-                dte_kurtosis: s.dte.kurtosis,
-                dte_peak_to_peak: s.dte.peak_to_peak,
-                z_p_rms: s.z_p.rms,
-                z_p_kurtosis: s.z_p.kurtosis,
-                x_p_rms: s.x_p.rms,
-                x_p_kurtosis: s.x_p.kurtosis,
-            })
-        })
-        .collect()
+    Ok(sweep::run_cases(cfg, map, cases, revolutions, &|| {
+        pb.inc(1)
+    })?)
 }

@@ -1,5 +1,6 @@
 //! Inputs of the figures: simulation records (a `simulate` output, or one group of a
-//! check-mode file) and the condition-indicator table of `sweep`.
+//! check-mode file). The condition-indicator table of `sweep` is
+//! [`crate::study::sweep::SweepRow`].
 
 use super::PlotError;
 use crate::config::Config;
@@ -199,109 +200,5 @@ impl SimRecord {
             (true, true) => format!("crack {:.0} %", 100.0 * self.crack),
             (true, false) => self.source.clone(),
         }
-    }
-}
-
-/// One row of the `sweep` table (SI units).
-#[derive(Debug, Clone, PartialEq)]
-pub struct IndicatorRow {
-    /// Contact model.
-    pub model: String,
-    /// Crack severity (fraction).
-    pub crack: f64,
-    /// Pinion speed (rpm).
-    pub speed_rpm: f64,
-    /// DTE RMS (m).
-    pub dte_rms_m: f64,
-    /// DTE kurtosis.
-    pub dte_kurtosis: f64,
-    /// z_p RMS (m).
-    pub z_p_rms_m: f64,
-    /// z_p kurtosis.
-    pub z_p_kurtosis: f64,
-    /// x_p RMS (m).
-    pub x_p_rms_m: f64,
-    /// x_p kurtosis.
-    pub x_p_kurtosis: f64,
-}
-
-/// Parse the CSV written by `tribogear sweep --out` (columns found by name; `#` lines and
-/// blank lines ignored).
-pub fn read_sweep_csv(text: &str) -> Result<Vec<IndicatorRow>, PlotError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| PlotError::Data("sweep table: empty".into()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |names: &[&str]| -> Result<usize, PlotError> {
-        names
-            .iter()
-            .find_map(|n| cols.iter().position(|c| c == n))
-            .ok_or_else(|| {
-                PlotError::Data(format!(
-                    "sweep table: no column {} (header: {header})",
-                    names[0]
-                ))
-            })
-    };
-    let idx = [
-        find(&["model"])?,
-        find(&["crack"])?,
-        find(&["speed_rpm"])?,
-        find(&["dte_rms_m", "dte_rms"])?,
-        find(&["dte_kurtosis"])?,
-        find(&["z_p_rms_m", "z_p_rms"])?,
-        find(&["z_p_kurtosis"])?,
-        find(&["x_p_rms_m", "x_p_rms"])?,
-        find(&["x_p_kurtosis"])?,
-    ];
-    let mut rows = Vec::new();
-    for (i, line) in lines {
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        let num = |k: usize| -> Result<f64, PlotError> {
-            let c = idx[k];
-            f.get(c).and_then(|v| v.parse::<f64>().ok()).ok_or_else(|| {
-                PlotError::Data(format!(
-                    "sweep table line {}: field `{}` is not a number",
-                    i + 1,
-                    cols[c]
-                ))
-            })
-        };
-        rows.push(IndicatorRow {
-            model: f.get(idx[0]).unwrap_or(&"").to_string(),
-            crack: num(1)?,
-            speed_rpm: num(2)?,
-            dte_rms_m: num(3)?,
-            dte_kurtosis: num(4)?,
-            z_p_rms_m: num(5)?,
-            z_p_kurtosis: num(6)?,
-            x_p_rms_m: num(7)?,
-            x_p_kurtosis: num(8)?,
-        });
-    }
-    if rows.is_empty() {
-        return Err(PlotError::Data("sweep table: no rows".into()));
-    }
-    Ok(rows)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sweep_csv_by_column_name() {
-        let text = "case,model,crack,speed_rpm,dte_rms_m,dte_kurtosis,dte_peak_to_peak_m,z_p_rms_m,z_p_kurtosis,x_p_rms_m,x_p_kurtosis\n\
-                    0,ddc,0,2400,1e-6,3,4e-6,2e-7,3.1,3e-8,2.9\n";
-        let r = read_sweep_csv(text).unwrap();
-        assert_eq!(r.len(), 1);
-        assert_eq!(r[0].model, "ddc");
-        assert_eq!(r[0].z_p_rms_m, 2e-7);
-        assert_eq!(r[0].x_p_kurtosis, 2.9);
-        assert!(read_sweep_csv("model,crack\nddc,0\n").is_err());
     }
 }

@@ -2,7 +2,7 @@
 //! (draw it with [`super::figure`]) and, where the numbers are of interest on their own,
 //! a `*_curves` companion returns them as plain data.
 
-use super::data::{IndicatorRow, SimRecord};
+use super::data::SimRecord;
 use super::{Figure, LineChart, Marker, PlotError, Series, SeriesStyle};
 use crate::analysis::spectrum::amplitude_spectrum;
 use crate::config::Config;
@@ -10,6 +10,7 @@ use crate::dynamics::laws::{LightLoad, MapLaw, StiffnessTable};
 use crate::geometry::{rpm_to_rad_s, GearPair};
 use crate::maps::{ContactMap, MapLookup};
 use crate::stiffness::mesh::MeshStiffness;
+use crate::study::sweep::SweepRow;
 
 /// Display factor and unit of a stored quantity: metres as µm (mesh position `s` as mm),
 /// newtons as kN, seconds as ms; others unchanged.
@@ -604,18 +605,18 @@ pub fn film_from_runs(
 
 /// RMS and kurtosis of dte, z_p and x_p against crack severity, one line per model (and speed
 /// when there are several), figure 9.
-pub fn indicators(rows: &[IndicatorRow], title: Option<&str>) -> Result<Figure, PlotError> {
+pub fn indicators(rows: &[SweepRow], title: Option<&str>) -> Result<Figure, PlotError> {
     if rows.is_empty() {
         return Err(PlotError::Data("no indicator rows".into()));
     }
-    let mut groups: Vec<(String, f64)> = Vec::new();
+    let mut groups: Vec<(crate::config::ContactModel, f64)> = Vec::new();
     for r in rows {
         if !groups.iter().any(|g| g.0 == r.model && g.1 == r.speed_rpm) {
-            groups.push((r.model.clone(), r.speed_rpm));
+            groups.push((r.model, r.speed_rpm));
         }
     }
     let speeds_differ = groups.iter().any(|g| g.1 != groups[0].1);
-    type Get = fn(&IndicatorRow) -> f64;
+    type Get = fn(&SweepRow) -> f64;
     let quantities: [(&str, &str, Get); 6] = [
         ("DTE RMS", "µm", |r| r.dte_rms_m * 1e6),
         ("z_p RMS (LOA)", "µm", |r| r.z_p_rms_m * 1e6),
@@ -637,9 +638,9 @@ pub fn indicators(rows: &[IndicatorRow], title: Option<&str>) -> Result<Figure, 
                         .collect();
                     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                     let label = if speeds_differ {
-                        format!("{} {speed:.0} rpm", model.to_uppercase())
+                        format!("{} {speed:.0} rpm", model.name().to_uppercase())
                     } else {
-                        model.to_uppercase()
+                        model.name().to_uppercase()
                     };
                     Series::line(
                         label,

@@ -16,7 +16,7 @@ pub mod data;
 pub mod figures;
 mod render;
 
-pub use data::{read_sweep_csv, IndicatorRow, Signal, SimRecord};
+pub use data::{Signal, SimRecord};
 pub use render::{figure, line_chart, outputs_for, render_as, Format};
 
 use std::path::PathBuf;
