@@ -5,6 +5,7 @@
 //! A finding is evaluated on DDC and TDC runs of the configured case at crack severities
 //! 0, 0.35 and 0.7 (the paper's 0-70 %): see [`FINDINGS`] for each one's test.
 
+pub mod report;
 pub mod sweep;
 
 use crate::analysis::indicators::Indicators;
