@@ -4,24 +4,8 @@
 //! nominal 10.1 kN (500 N m / r_b 49.334 mm) and pinion speeds 100..10000 rpm, on a coarse grid.
 
 use rayon::prelude::*;
+use tribogear::ehl::samples::gear_contact;
 use tribogear::ehl::*;
-
-const E_RED: f64 = 210e9 / (1.0 - 0.09);
-
-fn gear_contact(s: f64, force: f64, rpm: f64) -> ContactInput {
-    let n1n2 = 54.723e-3;
-    let wp = 2.0 * std::f64::consts::PI * rpm / 60.0;
-    let wg = wp * 42.0 / 86.0;
-    let (rp, rg) = (s, n1n2 - s);
-    ContactInput {
-        force_n: force,
-        face_width_m: 0.03,
-        r_eq_m: rp * rg / (rp + rg),
-        e_reduced_pa: E_RED,
-        u_p_m_s: wp * rp,
-        u_g_m_s: wg * rg,
-    }
-}
 
 fn sweep(lub: Lubricant, nodes: usize, auto_domain: bool, mu_max: f64) {
     let nominal = 500.0 / 49.334e-3;

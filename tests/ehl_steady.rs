@@ -5,6 +5,7 @@
 //! tests/ehl_reference.rs).
 
 use tribogear::ehl::reference::*;
+use tribogear::ehl::samples::gear_contact;
 use tribogear::ehl::*;
 
 const E_RED: f64 = 210e9 / (1.0 - 0.09); // E' = E/(1-nu^2), steel, docs/physics.md
@@ -24,23 +25,6 @@ fn contact_for(m: f64, l: f64, lub: &Lubricant) -> ContactInput {
         e_reduced_pa: E_RED,
         u_p_m_s: ue,
         u_g_m_s: ue,
-    }
-}
-
-/// Paper gear at contact position s (m from N1), pinion speed rpm; docs/physics.md section 1:
-/// rho_p = s, rho_g = 54.723 mm - s, u_p = w_p s, u_g = w_g (N1N2 - s), w_g = w_p 42/86.
-fn gear_contact(s: f64, force: f64, rpm: f64) -> ContactInput {
-    let n1n2 = 54.723e-3;
-    let wp = 2.0 * std::f64::consts::PI * rpm / 60.0;
-    let wg = wp * 42.0 / 86.0;
-    let (rp, rg) = (s, n1n2 - s);
-    ContactInput {
-        force_n: force,
-        face_width_m: L_FACE,
-        r_eq_m: rp * rg / (rp + rg),
-        e_reduced_pa: E_RED,
-        u_p_m_s: wp * rp,
-        u_g_m_s: wg * rg,
     }
 }
 

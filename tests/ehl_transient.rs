@@ -1,25 +1,8 @@
 //! Transient EHL (eq. 14 with the d(rho_e h)/dt term, backward Euler), squeeze response and
 //! the quasi-static squeeze damping.
 
+use tribogear::ehl::samples::gear_contact;
 use tribogear::ehl::*;
-
-const E_RED: f64 = 210e9 / (1.0 - 0.09);
-
-/// Paper gear at contact position s (m from N1); docs/physics.md section 1.
-fn gear_contact(s: f64, force: f64, rpm: f64) -> ContactInput {
-    let n1n2 = 54.723e-3;
-    let wp = 2.0 * std::f64::consts::PI * rpm / 60.0;
-    let wg = wp * 42.0 / 86.0;
-    let (rp, rg) = (s, n1n2 - s);
-    ContactInput {
-        force_n: force,
-        face_width_m: 0.03,
-        r_eq_m: rp * rg / (rp + rg),
-        e_reduced_pa: E_RED,
-        u_p_m_s: wp * rp,
-        u_g_m_s: wg * rg,
-    }
-}
 
 /// Starting from the steady solution at 80% load and holding 100% load, the transient
 /// solution converges to the steady 100% solution.

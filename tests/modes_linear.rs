@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 use tribogear::analysis::modes::{natural_modes, natural_modes_from_config, stiffness_matrix};
 use tribogear::config::Config;
 use tribogear::dynamics::laws::plant_from_config;
+use tribogear::dynamics::samples::TwoDof;
 use tribogear::dynamics::{Plant, NDOF};
 use tribogear::geometry::GearPair;
 use tribogear::stiffness::mesh::MeshStiffness;
@@ -270,19 +271,23 @@ fn closed_forms_two_dof_torsion_and_translation() {
     let s = tors.shape;
     assert!((jp * s[0] * rg + jg * s[1] * rp).abs() < 1e-9 * jp * s[0].abs() * rg);
 
-    // Translation only (mesh acts on z only): [[kz+k, -k], [-k, kz+k]] with masses Mp, Mg:
-    // omega^2 = (b -+ sqrt(b^2 - 4 Mp Mg c)) / (2 Mp Mg), b = (kz+k)(Mp+Mg), c = kz(kz+2k).
+    // Translation only (mesh acts on z only): [[kz+k, -k], [-k, kz+k]] with masses Mp, Mg,
+    // the closed form of `dynamics::samples::TwoDof`.
     let translation = Plant {
         a: [0.0, 0.0, 1.0, -1.0, 0.0, 0.0],
         k: [0.0, 0.0, kz, kz, kx, kx],
         ..torsion.clone()
     };
     let modes = natural_modes(&translation, k);
-    let b = (kz + k) * (mp + mg);
-    let c = kz * (kz + 2.0 * k);
-    let disc = (b * b - 4.0 * mp * mg * c).sqrt();
-    let w1 = ((b - disc) / (2.0 * mp * mg)).sqrt() / (2.0 * PI);
-    let w2 = ((b + disc) / (2.0 * mp * mg)).sqrt() / (2.0 * PI);
+    let [w1, w2] = TwoDof {
+        m1: mp,
+        m2: mg,
+        k1: kz,
+        k2: kz,
+        k,
+    }
+    .omega_squared()
+    .map(|w2| w2.sqrt() / (2.0 * PI));
     let mut want = vec![
         0.0,
         0.0,

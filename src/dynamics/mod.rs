@@ -9,6 +9,7 @@ pub mod mesh;
 pub mod model;
 pub mod newmark;
 pub mod run;
+pub mod samples;
 
 pub use linearise::{mesh_stiffness_at_load, StaticMeshStiffness};
 pub use mesh::{FilmArm, GearMesh, PairLaw, Surface};

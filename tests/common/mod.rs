@@ -1,6 +1,8 @@
 //! Shared by the command-line tests (each test crate uses part of it).
 #![allow(dead_code)]
 
+pub mod ehl;
+
 use assert_cmd::Command;
 
 /// The tiny configuration of the test suite.
