@@ -51,6 +51,12 @@ pub struct MeshEvaluation {
     pub h_c_m: [f64; 2],
     /// Mesh position of each pair (m; NaN when the slot is empty).
     pub s_m: [f64; 2],
+    /// Tangent stiffness dF_j/d delta of each pair under its dynamic force (N/m; eq. 10's k_e
+    /// in series form, with the film arm's share for TDC): what the integrator linearises
+    /// about. 0 for a pair that carries no load. Their sum is eq. 11's k_m (figure 4b). A
+    /// final tangent update (`advance_linear`, below the Newton tolerance) keeps the value of
+    /// the evaluation it starts from.
+    pub pair_stiffness_n_per_m: [f64; 2],
 }
 
 impl MeshEvaluation {
@@ -66,17 +72,22 @@ impl MeshEvaluation {
         mu: [0.0; 2],
         h_c_m: [0.0; 2],
         s_m: [f64::NAN; 2],
+        pair_stiffness_n_per_m: [0.0; 2],
     };
 }
 
 /// The mesh as the integrator sees it.
 pub trait MeshLaw {
     /// Prepare for time `t_s` (contact positions, per-pair constants). Called once per step.
-    fn prepare(&mut self, t_s: f64) -> Result<(), String>;
+    fn prepare(&mut self, t_s: f64) -> Result<(), super::mesh::ContactError>;
     /// Friction arms (rho_p, rho_g) of the two slots (m), zeros for an empty slot.
     fn arms(&self) -> [(f64, f64); 2];
     /// Forces at deflection `eps_m` and its rate `eps_dot_m_s`.
-    fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, String>;
+    fn evaluate(
+        &mut self,
+        eps_m: f64,
+        eps_dot_m_s: f64,
+    ) -> Result<MeshEvaluation, super::mesh::ContactError>;
     /// Move the latest evaluation `ev` by (`d_eps`, `d_epsdot`) along its tangent, without
     /// evaluating again: the integrator's last Newton update when the linearisation error
     /// is below its tolerance. `accept` gets estimates of the Taylor remainders (N) of the

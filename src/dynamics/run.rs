@@ -57,6 +57,12 @@ pub struct Record {
     pub h_c: Vec<[f64; 2]>,
     /// Mesh position per slot (m; NaN when empty).
     pub s: Vec<[f64; 2]>,
+    /// Tangent stiffness of each slot's pair under its dynamic force (N/m; 0 when it carries
+    /// no load); the total mesh stiffness of figure 4(b) is their sum.
+    pub pair_stiffness: Vec<[f64; 2]>,
+    /// Load-distribution factors of eq. 13, gamma_j = F_j / F_m with F_m = F_1 + F_2 the
+    /// mesh force (1; both 0 while the teeth are apart).
+    pub ldf: Vec<[f64; 2]>,
     /// Newton iterations over all steps (transient included).
     pub newton_iterations: u64,
 }
@@ -72,6 +78,8 @@ impl Record {
             mu: Vec::with_capacity(n),
             h_c: Vec::with_capacity(n),
             s: Vec::with_capacity(n),
+            pair_stiffness: Vec::with_capacity(n),
+            ldf: Vec::with_capacity(n),
             newton_iterations: 0,
         }
     }
@@ -87,6 +95,19 @@ impl Record {
         self.mu.push(out.mesh.mu);
         self.h_c.push(out.mesh.h_c_m);
         self.s.push(out.mesh.s_m);
+        self.pair_stiffness.push(out.mesh.pair_stiffness_n_per_m);
+        let f = out.mesh.tooth_force_n;
+        let f_m = f[0] + f[1];
+        self.ldf.push(if f_m != 0.0 {
+            [f[0] / f_m, f[1] / f_m]
+        } else {
+            [0.0; 2]
+        });
+    }
+
+    /// Total mesh stiffness k_m (N/m) per step, the sum over the pairs (eq. 11).
+    pub fn mesh_stiffness(&self) -> Vec<f64> {
+        self.pair_stiffness.iter().map(|k| k[0] + k[1]).collect()
     }
 
     /// One coordinate's time series.
@@ -112,6 +133,30 @@ pub fn static_start(plant: &Plant, k_mean_n_per_m: f64, backlash_m: f64) -> Stat
     }
 }
 
+/// Advance `state` by `n` steps of `nm`, appending each step to `record` when given; returns
+/// the Newton iterations taken. `on_step(i)` is called after step i (0-based). The one step
+/// loop of every run: [`run`], the check mode's windows.
+pub fn advance<L: MeshLaw>(
+    nm: &Newmark,
+    plant: &Plant,
+    law: &mut L,
+    state: &mut State,
+    n: usize,
+    mut record: Option<&mut Record>,
+    mut on_step: impl FnMut(usize),
+) -> Result<u64, DynamicsError> {
+    let mut iterations = 0;
+    for i in 0..n {
+        let out = nm.step(plant, law, state)?;
+        iterations += out.iterations as u64;
+        if let Some(r) = record.as_deref_mut() {
+            r.push(state, &out);
+        }
+        on_step(i);
+    }
+    Ok(iterations)
+}
+
 /// Integrate from `state` with `law`; `progress(done, total)` is called every few thousand
 /// steps (for a progress bar; pass `|_, _| {}` for none).
 pub fn run<L: MeshLaw>(
@@ -126,16 +171,16 @@ pub fn run<L: MeshLaw>(
     let (n_tr, n_rec) = (settings.transient_steps(), settings.recorded_steps());
     let total = (n_tr + n_rec) as u64;
     let mut rec = Record::with_capacity(n_rec);
-    for i in 0..n_tr + n_rec {
-        let out = nm.step(plant, law, &mut state)?;
-        rec.newton_iterations += out.iterations as u64;
-        if i >= n_tr {
-            rec.push(&state, &out);
-        }
+    let mut tick = |i: usize| {
         if i % 4096 == 0 {
             progress(i as u64, total);
         }
-    }
+    };
+    let mut iterations = advance(&nm, plant, law, &mut state, n_tr, None, &mut tick)?;
+    iterations += advance(&nm, plant, law, &mut state, n_rec, Some(&mut rec), |i| {
+        tick(n_tr + i)
+    })?;
+    rec.newton_iterations = iterations;
     progress(total, total);
     Ok(rec)
 }

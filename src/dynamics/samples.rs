@@ -3,7 +3,7 @@
 //! system on bearings coupled by the mesh spring. Tests and benchmarks take the cases and
 //! their closed forms from here instead of copying them.
 
-use super::{DynamicsError, MeshEvaluation, MeshLaw, Newmark, Plant, State, NDOF};
+use super::{ContactError, DynamicsError, MeshEvaluation, MeshLaw, Newmark, Plant, State, NDOF};
 use std::f64::consts::PI;
 
 /// Linear spring-damper mesh along the plant's `a`: F = k eps + c eps_dot, no friction, no
@@ -17,13 +17,13 @@ pub struct LinearMesh {
 }
 
 impl MeshLaw for LinearMesh {
-    fn prepare(&mut self, _t: f64) -> Result<(), String> {
+    fn prepare(&mut self, _t: f64) -> Result<(), ContactError> {
         Ok(())
     }
     fn arms(&self) -> [(f64, f64); 2] {
         [(0.0, 0.0); 2]
     }
-    fn evaluate(&mut self, eps: f64, eps_dot: f64) -> Result<MeshEvaluation, String> {
+    fn evaluate(&mut self, eps: f64, eps_dot: f64) -> Result<MeshEvaluation, ContactError> {
         let mut ev = MeshEvaluation::NONE;
         ev.mesh_force_n = self.k * eps + self.c * eps_dot;
         ev.d_force_d_eps = self.k;
