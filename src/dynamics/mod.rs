@@ -10,6 +10,7 @@ pub mod model;
 pub mod newmark;
 pub mod profile;
 pub mod run;
+pub mod samples;
 
 pub use linearise::{mesh_stiffness_at_load, StaticMeshStiffness};
 pub use mesh::{ContactError, FilmArm, GearMesh, PairAt, PairLaw, Surface};
