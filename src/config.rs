@@ -68,17 +68,18 @@ pub struct SimulationConfig {
     pub revolutions: f64,
 }
 
-/// Axes of the contact maps. Loads are tooth-pair normal forces, geometrically spaced as
-/// fractions of the nominal single-pair force T_p / r_bp; positions are uniform over the
+/// Axes of the contact maps. Loads are tooth-pair normal forces in newtons, geometrically
+/// spaced (the map does not depend on the operating torque: one map serves every torque
+/// whose tooth loads it covers); positions are uniform over the
 /// path of contact widened by a margin (clustered toward the pitch point, which is a node);
 /// speeds and crack severities are listed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MapsConfig {
-    /// Smallest tabulated load as a fraction of the nominal force T_p / r_bp.
-    pub load_min_fraction: f64,
-    /// Largest tabulated load as a fraction of the nominal force.
-    pub load_max_fraction: f64,
+    /// Smallest tabulated tooth-pair load (N).
+    pub load_min_n: f64,
+    /// Largest tabulated tooth-pair load (N).
+    pub load_max_n: f64,
     /// Number of load points (geometric spacing).
     pub load_points: usize,
     /// Number of mesh positions (uniform over the path of contact plus margins).
@@ -434,6 +435,31 @@ fn truncate_lines(message: &str) -> String {
         .join("\n")
 }
 
+/// Keys of earlier versions that now mean something else: an error naming their replacement
+/// (serde's "unknown field" would list every key and not say why).
+fn refuse_retired_keys(text: &str, source_name: &str) -> Result<(), ConfigError> {
+    let Ok(t) = text.parse::<toml::Table>() else {
+        return Ok(()); // the parser proper reports it
+    };
+    let maps = t.get("maps").and_then(|m| m.as_table());
+    for (old, new) in [
+        ("load_min_fraction", "maps.load_min_n"),
+        ("load_max_fraction", "maps.load_max_n"),
+    ] {
+        if let Some(v) = maps.and_then(|m| m.get(old)) {
+            return Err(ConfigError::Parse {
+                source_name: source_name.to_string(),
+                message: format!(
+                    "maps.{old} = {v} is no longer accepted: the map's load axis is in newtons \
+                     and does not depend on the torque; give {new} (N) instead, e.g. \
+                     {v} x T_p / r_bp (the paper's T_p / r_bp at 500 N m is 10135.03 N)"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Config {
     /// The built-in paper case.
     pub fn paper() -> Self {
@@ -443,6 +469,7 @@ impl Config {
 
     /// Parse and validate TOML text; `source_name` appears in error messages.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, ConfigError> {
+        refuse_retired_keys(text, source_name)?;
         let cfg: Config = toml::from_str(text).map_err(|e| ConfigError::Parse {
             source_name: source_name.to_string(),
             message: truncate_lines(&e.to_string()),
@@ -562,7 +589,7 @@ impl Config {
             "N",
         );
         let o = &self.operating;
-        // zero torque leaves no load to scale the map's load axis by (and no mesh force)
+        // zero torque leaves no mesh force
         c.real(
             "operating.pinion_torque_n_m",
             o.pinion_torque_n_m,
@@ -643,18 +670,8 @@ impl Config {
         c.real("ehl.tol_load", e.tol_load, "[1e-14, 1e-2]", "");
         c.int("ehl.max_iterations", e.max_iterations, 1, 1_000_000);
         let mp = &self.maps;
-        c.real(
-            "maps.load_min_fraction",
-            mp.load_min_fraction,
-            "(0, 100]",
-            "of T_p / r_bp",
-        );
-        c.real(
-            "maps.load_max_fraction",
-            mp.load_max_fraction,
-            "(0, 100]",
-            "of T_p / r_bp",
-        );
+        c.real("maps.load_min_n", mp.load_min_n, "(0, 1e8]", "N");
+        c.real("maps.load_max_n", mp.load_max_n, "(0, 1e8]", "N");
         // two nodes per axis at least: the lookups interpolate in cells; the position axis
         // puts the pitch point on a node with a cell on either side (three nodes)
         c.int("maps.load_points", mp.load_points, 2, 100_000);
@@ -703,11 +720,11 @@ impl Config {
             "(0, 1e6]",
             "revolutions",
         );
-        if mp.load_min_fraction >= mp.load_max_fraction {
+        if mp.load_min_n >= mp.load_max_n {
             errors.push(ConfigError::Inconsistent {
                 message: format!(
-                    "maps.load_min_fraction = {} must be smaller than maps.load_max_fraction = {}",
-                    mp.load_min_fraction, mp.load_max_fraction
+                    "maps.load_min_n = {} N must be smaller than maps.load_max_n = {} N",
+                    mp.load_min_n, mp.load_max_n
                 ),
             });
         }

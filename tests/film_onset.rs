@@ -11,11 +11,17 @@ use tribogear::io::output::Summary;
 use tribogear::maps::store::ContactMap;
 
 /// The tiny test configuration with a load axis fine enough for 0.3 % (13 loads instead of
-/// 7: cells of ratio 1.6 in load, not 2.6) and a given lightest load.
+/// 7: cells of ratio 1.6 in load, not 2.6) and a given lightest load, as a fraction of the
+/// nominal single-pair force T_p / r_bp (`maps.load_min_n` is in N).
 fn config(load_min_fraction: f64) -> Config {
     let mut cfg = Config::from_toml_str(include_str!("../configs/tiny.toml"), "tiny.toml").unwrap();
     cfg.maps.load_points = 13;
-    cfg.maps.load_min_fraction = load_min_fraction;
+    let f_nom = cfg.operating.pinion_torque_n_m
+        / tribogear::geometry::GearPair::from_config(&cfg)
+            .unwrap()
+            .pinion
+            .base_m;
+    cfg.maps.load_min_n = load_min_fraction * f_nom;
     cfg.maps.crack_severities = vec![0.0, 0.7];
     cfg
 }

@@ -28,8 +28,13 @@ fn tiny() -> Config {
 /// by the position interpolation.
 fn node_cfg() -> Config {
     let mut cfg = tiny();
-    cfg.maps.load_min_fraction = 0.25;
-    cfg.maps.load_max_fraction = 4.0;
+    let f_nom = cfg.operating.pinion_torque_n_m
+        / tribogear::geometry::GearPair::from_config(&cfg)
+            .unwrap()
+            .pinion
+            .base_m;
+    cfg.maps.load_min_n = 0.25 * f_nom;
+    cfg.maps.load_max_n = 4.0 * f_nom;
     cfg.maps.load_points = 5;
     cfg.maps.position_points = 17;
     cfg.maps.crack_severities = vec![0.0];

@@ -30,8 +30,8 @@ pub struct Args {
     /// Pinion speed (rpm).
     #[arg(long, value_name = "RPM")]
     speed: Option<f64>,
-    /// Pinion torque (N m). The map's load axis scales with the torque: a different torque
-    /// needs a map built for it.
+    /// Pinion torque (N m). The map's load axis is in newtons: any torque whose tooth loads
+    /// the map covers runs on the same map.
     #[arg(long, value_name = "NM")]
     torque: Option<f64>,
     /// Recorded revolutions.

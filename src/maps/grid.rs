@@ -26,8 +26,8 @@ impl MapGrid {
     /// Axes of the configuration for the pair `pair`.
     pub fn from_config(cfg: &Config, pair: &GearPair) -> Self {
         let m = &cfg.maps;
-        let f_nom = cfg.operating.pinion_torque_n_m.max(1e-3) / pair.pinion.base_m;
-        let (lo, hi) = (m.load_min_fraction * f_nom, m.load_max_fraction * f_nom);
+        // in newtons, not scaled by the operating torque: one map serves every torque
+        let (lo, hi) = (m.load_min_n, m.load_max_n);
         let nl = m.load_points;
         let loads_n = (0..nl)
             .map(|j| lo * (hi / lo).powf(j as f64 / (nl - 1) as f64))

@@ -19,8 +19,10 @@ use crate::stiffness::mesh::MeshStiffness;
 use std::path::Path;
 use thiserror::Error;
 
-/// Version of the file layout; bumped on any incompatible change.
-pub const SCHEMA_VERSION: i64 = 1;
+/// Version of the file layout; bumped on any incompatible change. 1: load axis as fractions
+/// of the operating torque's tooth force (`maps.load_min_fraction`), torque in the physics
+/// hash. 2: load axis in newtons (`maps.load_min_n`), torque out of the physics hash.
+pub const SCHEMA_VERSION: i64 = 2;
 
 /// Errors of map files and their use.
 #[derive(Debug, Error)]
@@ -37,6 +39,23 @@ pub enum MapError {
         expected: i64,
         /// What was found.
         found: String,
+    },
+    /// A tribogear map of an earlier schema (e.g. 1: load axis scaled by the torque).
+    #[error(
+        "{path}: contact map of schema {found} ({why}); this version reads schema {expected} \
+         (load axis in newtons, independent of the torque): rebuild it with `tribogear maps \
+         build --config FILE` (maps.load_min_n / maps.load_max_n in N), or delete it and let \
+         `simulate` rebuild the default map"
+    )]
+    OldSchema {
+        /// File.
+        path: String,
+        /// Schema of the file.
+        found: i64,
+        /// Expected schema.
+        expected: i64,
+        /// What changed since.
+        why: String,
     },
     /// The map was built for other physics than the configuration asks for.
     #[error("map {path} was built for a different configuration: {differences}")]
@@ -200,9 +219,10 @@ pub struct ContactMap {
 pub const EHL_SOLVER_REVISION: i64 = 6;
 
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
-/// (gear, material, lubricant, EHL settings, map axes, the crack's shape, the torque that
-/// scales the load axis), without what it does not (dynamics, simulation, operating speed,
-/// crack severity, stiffness sampling, lookup clamping, description).
+/// (gear, material, lubricant, EHL settings, map axes, the crack's shape), without what it
+/// does not (dynamics, simulation, operating speed and torque, crack severity, stiffness
+/// sampling, lookup clamping, description): the load axis is in newtons, so one map serves
+/// every torque.
 pub fn physics_toml(cfg: &Config) -> String {
     let mut v = toml::Value::try_from(cfg).expect("config serialises");
     let t = v.as_table_mut().expect("table");
@@ -223,6 +243,7 @@ pub fn physics_toml(cfg: &Config) -> String {
     }
     if let Some(o) = t.get_mut("operating").and_then(|c| c.as_table_mut()) {
         o.remove("pinion_speed_rpm");
+        o.remove("pinion_torque_n_m");
     }
     toml::to_string(&v).expect("serialises")
 }
@@ -590,6 +611,19 @@ impl ContactMap {
         let name = path.display().to_string();
         let format = r.attr_str("/", "format").unwrap_or_default();
         let schema = r.attr_i64("/", "schema_version").unwrap_or(-1);
+        let physics = r.attr_str("/", "physics_toml").unwrap_or_default();
+        if format == "tribogear contact map"
+            && (schema == 1 || (schema == SCHEMA_VERSION && physics.contains("load_min_fraction")))
+        {
+            return Err(MapError::OldSchema {
+                path: name,
+                found: schema,
+                expected: SCHEMA_VERSION,
+                why: "load axis as fractions of the operating torque's tooth force, \
+                      maps.load_min_fraction / load_max_fraction"
+                    .into(),
+            });
+        }
         if format != "tribogear contact map" || schema != SCHEMA_VERSION {
             return Err(MapError::Schema {
                 path: name,
