@@ -18,3 +18,19 @@ pub fn paper_map(cfg: &Config) -> ContactMap {
     );
     ContactMap::build_in_memory(cfg, None).unwrap()
 }
+
+#[allow(dead_code)] // used by benches/maps.rs and tests/maps_speed.rs, not benches/dynamics.rs
+/// `map` with its one speed's data copied to each of `speeds` (rpm): a map with several
+/// speed nodes for measuring the cost of the speed interpolation, which does not depend on
+/// the values.
+pub fn speeds_copied(map: &ContactMap, speeds: &[f64]) -> ContactMap {
+    assert_eq!(map.grid.speeds_rpm.len(), 1);
+    let mut multi = map.clone();
+    multi.grid.speeds_rpm = speeds.to_vec();
+    for f in multi.tdc.iter_mut() {
+        *f = f.repeat(speeds.len());
+    }
+    multi.tdc_ok = multi.tdc_ok.repeat(speeds.len());
+    multi.done = multi.done.repeat(speeds.len());
+    multi
+}

@@ -78,6 +78,10 @@ pub struct VerifyArgs {
     /// Random off-grid samples (plus cell centres along the load and position axes).
     #[arg(long, default_value_t = 24)]
     samples: usize,
+    /// Random (load, position) samples at the middle (in ln speed) of every speed cell of a
+    /// map with several speeds, where the speed interpolation errs most.
+    #[arg(long, default_value_t = 8)]
+    speed_samples: usize,
     /// Seed of the sample generator.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -643,22 +647,43 @@ fn verify(a: VerifyArgs) -> Result<()> {
         .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg));
     let map = read_map(&path)?;
     map.check_physics(&cfg, &path.display().to_string())?;
-    let report = verify_map(&cfg, &map, a.samples, a.seed)?;
+    let report = verify_map(&cfg, &map, a.samples, a.speed_samples, a.seed)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         println!("maps verify {}: {} samples", path.display(), report.samples);
-        for (k, v) in &report.quantities {
+        let print = |q: &std::collections::BTreeMap<String, ErrStat>| {
+            for (k, v) in q {
+                let bound = BOUNDS.iter().find(|b| b.0 == k).map(|b| b.1);
+                println!(
+                    "  {k:<12} max {:.3e}  rms {:.3e}{}{}",
+                    v.max_rel_err,
+                    v.rms_rel_err,
+                    match bound {
+                        Some(b) if v.max_rel_err <= b => format!("  (bound {b:.1e}: met)"),
+                        Some(b) => format!("  (bound {b:.1e}: EXCEEDED)"),
+                        None => String::new(),
+                    },
+                    if v.non_finite > 0 {
+                        format!("  {} NON-FINITE", v.non_finite)
+                    } else {
+                        String::new()
+                    }
+                );
+            }
+        };
+        print(&report.quantities);
+        if !report.off_node_speeds_rpm.is_empty() {
             println!(
-                "  {k:<12} max {:.3e}  rms {:.3e}{}",
-                v.max_rel_err,
-                v.rms_rel_err,
-                if v.non_finite > 0 {
-                    format!("  {} NON-FINITE", v.non_finite)
-                } else {
-                    String::new()
-                }
+                "  of which at the off-node speeds {:?} rpm ({} samples):",
+                report
+                    .off_node_speeds_rpm
+                    .iter()
+                    .map(|s| (s * 10.0).round() / 10.0)
+                    .collect::<Vec<_>>(),
+                report.off_node_samples
             );
+            print(&report.off_node_quantities);
         }
     }
     let bad: Vec<String> = report
@@ -677,33 +702,75 @@ fn verify(a: VerifyArgs) -> Result<()> {
     Ok(())
 }
 
+/// Accuracy bounds of the lookup (tracker issue 14): h0, h_c, mu 0.5 %, k_c 2 %, relative
+/// (with the floor [`REL_ERR_FLOOR`]); reported, not enforced.
+const BOUNDS: [(&str, f64); 4] = [("h0", 5e-3), ("h_c", 5e-3), ("mu", 5e-3), ("k_c", 2e-2)];
+
 #[derive(Serialize)]
 struct VerifyReport {
     samples: usize,
     /// see [`REL_ERR_FLOOR`]
     rel_err_floor_fraction_of_max: f64,
+    /// Bounds of tracker issue 14 (max relative error).
+    bounds: std::collections::BTreeMap<String, f64>,
     quantities: std::collections::BTreeMap<String, ErrStat>,
+    /// Speeds between the map's speed nodes that were sampled (rpm): the middle of each speed
+    /// cell in ln speed.
+    off_node_speeds_rpm: Vec<f64>,
+    off_node_samples: usize,
+    /// Errors of the samples at `off_node_speeds_rpm` alone.
+    off_node_quantities: std::collections::BTreeMap<String, ErrStat>,
 }
 
-fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Result<VerifyReport> {
+fn verify_map(
+    cfg: &Config,
+    map: &ContactMap,
+    samples: usize,
+    speed_samples: usize,
+    seed: u64,
+) -> Result<VerifyReport> {
     let pair = GearPair::from_config(cfg)?;
     let solver = PointSolver::new(cfg, &pair);
     let g = &map.grid;
     let speed = g.speeds_rpm[0];
-    let lub = MapLookup::new(map, speed, true, false)?;
+    let mut lub = MapLookup::new(map, speed, true, false)?;
     let dry = MapLookup::new(map, speed, false, false)?;
-    // points: random (ln F, s) inside the axes, plus cell centres along the diagonal
+    // points (speed, F, s): random (ln speed, ln F, s) inside the axes, cell centres along the
+    // load-position diagonal at the first speed, and random (ln F, s) at the middle of every
+    // speed cell (in ln speed)
     let mut rng = SplitMix(seed);
     let (ul, uh) = (g.loads_n[0].ln(), g.loads_n[g.loads_n.len() - 1].ln());
     let (sl, sh) = (g.positions_m[0], g.positions_m[g.positions_m.len() - 1]);
-    let mut pts: Vec<(f64, f64)> = (0..samples)
+    let ns = g.speeds_rpm.len();
+    let (xl, xh) = (g.speeds_rpm[0].ln(), g.speeds_rpm[ns - 1].ln());
+    let mut pts: Vec<(f64, f64, f64)> = (0..samples)
         .map(|_| {
             (
+                // one speed: no draw, so a one-speed map gets the samples it always got
+                if ns == 1 {
+                    speed
+                } else {
+                    (xl + (xh - xl) * rng.next_f64()).exp()
+                },
                 (ul + (uh - ul) * rng.next_f64()).exp(),
                 sl + (sh - sl) * rng.next_f64(),
             )
         })
         .collect();
+    let off_node_speeds: Vec<f64> = g
+        .speeds_rpm
+        .windows(2)
+        .map(|w| (w[0] * w[1]).sqrt())
+        .collect();
+    for &sp in &off_node_speeds {
+        for _ in 0..speed_samples {
+            pts.push((
+                sp,
+                (ul + (uh - ul) * rng.next_f64()).exp(),
+                sl + (sh - sl) * rng.next_f64(),
+            ));
+        }
+    }
     let (nl, np) = (g.loads_n.len(), g.positions_m.len());
     for c in 0..nl.min(np) - 1 {
         let j = c * (nl - 1) / (nl.min(np) - 1);
@@ -711,6 +778,7 @@ fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Resu
         let j = j.min(nl - 2);
         let k = k.min(np - 2);
         pts.push((
+            speed,
             (g.loads_n[j] * g.loads_n[j + 1]).sqrt(),
             0.5 * (g.positions_m[k] + g.positions_m[k + 1]),
         ));
@@ -721,23 +789,25 @@ fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Resu
         pts.par_iter()
             .map_init(
                 || solver.workspace(),
-                |ws, &(f, s)| {
+                |ws, &(rpm, f, s)| {
                     // a one-point grid at the sample reuses the exact map-building code path
                     let one = tribogear::maps::MapGrid {
-                        speeds_rpm: vec![speed],
+                        speeds_rpm: vec![rpm],
                         loads_n: vec![f],
                         positions_m: vec![s],
                         cracks: vec![0.0],
                     };
                     let r = solve_point(&solver, ws, &one, 0);
                     pb.inc(1);
-                    (f, s, r)
+                    (rpm, f, s, r)
                 },
             )
             .collect()
     };
     pb.finish_and_clear();
     let mut q = std::collections::BTreeMap::<String, ErrStat>::new();
+    let mut q_off = std::collections::BTreeMap::<String, ErrStat>::new();
+    let mut off_samples = 0;
     let amax = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let kc_max = map.tdc[1].iter().fold(0.0f64, |m, c| m.max(1.0 / c));
     let kcd_max = map.ddc[1].iter().fold(0.0f64, |m, c| m.max(1.0 / c));
@@ -754,16 +824,25 @@ fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Resu
         amax(&map.tdc[7]),
         map.tdc[8].iter().fold(0.0f64, |m, c| m.max(1.0 / c)),
     ];
-    for (f, s, r) in results {
+    for (rpm, f, s, r) in results {
         let l = r
             .lubricated
             .map_err(anyhow::Error::msg)
-            .with_context(|| format!("solver failed at F = {f} N, s = {s} m"))?;
+            .with_context(|| format!("solver failed at {rpm} rpm, F = {f} N, s = {s} m"))?;
+        lub.set_speed_rpm(rpm)?;
         let m = lub.sample(f, s)?;
+        let off = off_node_speeds.contains(&rpm);
+        off_samples += off as usize;
         let mut add = |name: &str, approx: f64, exact: f64, scale: f64| {
             q.entry(name.to_string())
                 .or_default()
-                .add(approx, exact, scale)
+                .add(approx, exact, scale);
+            if off {
+                q_off
+                    .entry(name.to_string())
+                    .or_default()
+                    .add(approx, exact, scale);
+            }
         };
         add("h0", m.h0_m, l.h0_m, sc[0]);
         add(
@@ -803,6 +882,10 @@ fn verify_map(cfg: &Config, map: &ContactMap, samples: usize, seed: u64) -> Resu
     Ok(VerifyReport {
         samples: q.get("h0").map(|e| e.n).unwrap_or(0),
         rel_err_floor_fraction_of_max: REL_ERR_FLOOR,
+        bounds: BOUNDS.iter().map(|(k, b)| (k.to_string(), *b)).collect(),
         quantities: q,
+        off_node_speeds_rpm: off_node_speeds,
+        off_node_samples: off_samples,
+        off_node_quantities: q_off,
     })
 }

@@ -192,9 +192,18 @@ pub fn plant_from_config(cfg: &Config, pair: &GearPair, k_mean_n_per_m: f64) -> 
 /// Given the mesh deflection, F comes from the inverse law F(delta), tabulated at the load
 /// nodes with its exact slope dF/d delta = 1/(1/k_li + dh0/dF) = k_e of eq. 10 and
 /// interpolated by cubic Hermite (no inner iteration).
+///
+/// Speed ([`MapLaw::set_speed_rpm`], per time step): every table above (inverse laws, onsets,
+/// the light-load extension, film arms) is built at each speed node of the map. At a node
+/// speed the law reads that node's tables (the numbers of a one-speed map). Between nodes the
+/// node data of the forward law, g(F_j) and dg/dF = 1/k_e at the law's load nodes F_j, are
+/// blended over the speed nodes with the lookup's weights ([`crate::maps::SpeedAxis`]), and
+/// the inverse law is the same Hermite construction on the blended data, built only for the
+/// cells a step uses (remembered per law until the speed changes): forces are interpolated
+/// in speed at fixed load, as `maps verify` checks the map.
 #[derive(Debug, Clone)]
 pub struct MapLaw {
-    /// Contact map view at the run's speed.
+    /// Contact map view at the law's current speed.
     pub lookup: crate::maps::MapLookup,
     /// Structural pair stiffness at the run's crack severity.
     pub table: StiffnessTable,
@@ -202,24 +211,156 @@ pub struct MapLaw {
     pub coulomb_mu: Option<f64>,
     /// Film dynamics of the lubricated law (see [`MapLaw::with_film`]).
     film: SurrogateFilm,
+    /// The tables of every speed node (one for the dry law, which does not depend on speed).
+    nodes: Vec<LawNode>,
+    /// What the blended (between-node) path needs; `None` with a single speed node.
+    blend: Option<Blended>,
+    /// Position nodes.
+    np: usize,
+    /// eq. 2's film allowance D (m) at the current speed.
+    datum_m: f64,
+    /// Largest D over the map's speed range (m).
+    datum_max_m: f64,
+    /// Weights of the current speed (a copy of the lookup's) and a counter that changes with
+    /// them, which dates the remembered blended cells.
+    speed: crate::maps::SpeedWeights,
+    epoch: u64,
+    /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
+    f_max: f64,
+    clamps: bool,
+}
+
+/// A [`MapLaw`]'s tables at one speed node.
+#[derive(Debug, Clone)]
+struct LawNode {
+    /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
+    /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
+    inverse: InverseLaws,
+    /// eq. 2's film allowance D (m): the largest onset gap -g_0 over all laws.
+    datum_m: f64,
+    /// Onset deflection delta_0 = D + g_0 of every law (m), laid out as the inverse laws.
+    onset_m: Vec<f64>,
     /// Film arms at the map nodes for [`SurrogateFilm::Relaxation`]: per law (laid out as the
     /// inverse laws) and load node, (k_1 (N/m), eta = k_1 tau (N s/m)), interpolated
     /// bilinearly in (F, s). They are evaluated once per step at the previous step's force,
     /// so tabulating them at the nodes costs no accuracy that matters and saves the per-step
     /// map lookups; both stay finite (zero) where a node has no arm.
     arms: Vec<[f64; 2]>,
-    /// Inverse laws F(delta) at every map position node, for the healthy (laws 0..np) and
-    /// the cracked tooth (np..2 np): built once, so the time loop only interpolates.
-    inverse: InverseLaws,
-    /// Position nodes.
-    np: usize,
-    /// eq. 2's film allowance D (m): the largest onset gap -g_0 over all laws.
-    datum_m: f64,
-    /// Onset deflection delta_0 = D + g_0 of every law (m), laid out as the inverse laws.
-    onset_m: Vec<f64>,
-    /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
-    f_max: f64,
-    clamps: bool,
+}
+
+/// The forward-law node data of every speed node, laid out for blending, and the remembered
+/// blended cells.
+#[derive(Debug, Clone)]
+struct Blended {
+    /// Speed nodes in `gc` per law node: at least four (zeros past the map's last), so a
+    /// blend always runs over four.
+    ns: usize,
+    /// Nodes per law: the onset (F = 0 at delta_0) and the load nodes.
+    nn: usize,
+    /// Node forces (N), common to all laws and speeds: 0, then the load nodes.
+    force: Vec<f64>,
+    /// gc[(l * nn + j) * ns + i] = (gap closure g (m), compliance dg/dF = 1/k_e (m/N)) of law
+    /// l at node j and speed node i; node 0 holds the onset gap g_0 and the compliance at F_on
+    /// (the ramp's slope).
+    gc: Vec<[f64; 2]>,
+    /// Per speed cell, the laws whose onset gap can be the largest in that cell (the film
+    /// allowance D is their maximum): ranges into `candidates`.
+    cand_range: Vec<(usize, usize)>,
+    candidates: Vec<u32>,
+    /// Blended cell in use per law: (epoch, cell j, [delta_j, delta_j+1, c0, c1, c2, c3]).
+    memo: Vec<std::cell::Cell<(u64, usize, [f64; 6])>>,
+}
+
+impl Blended {
+    /// Blended (g, compliance) of law `l` at node `j`.
+    #[inline(always)]
+    fn node(&self, sp: &crate::maps::SpeedWeights, l: usize, j: usize) -> (f64, f64) {
+        let o = (l * self.nn + j) * self.ns + sp.first;
+        let x: &[[f64; 2]; 4] = self.gc[o..o + 4].try_into().expect("four nodes");
+        let (mut g, mut c) = (0.0, 0.0);
+        for m in 0..4 {
+            g += sp.w[m] * x[m][0];
+            c += sp.w[m] * x[m][1];
+        }
+        (g, c)
+    }
+
+    /// Blended gap closure g of law `l` at node `j` (m).
+    #[inline(always)]
+    fn gap(&self, sp: &crate::maps::SpeedWeights, l: usize, j: usize) -> f64 {
+        let o = (l * self.nn + j) * self.ns + sp.first;
+        let x: &[[f64; 2]; 4] = self.gc[o..o + 4].try_into().expect("four nodes");
+        let mut g = 0.0;
+        for m in 0..4 {
+            g += sp.w[m] * x[m][0];
+        }
+        g
+    }
+
+    /// Cell `j` of law `l` at datum `d` in the form of [`InverseLaws`]' cells.
+    #[inline(always)]
+    fn cell(&self, sp: &crate::maps::SpeedWeights, d: f64, l: usize, j: usize) -> [f64; 6] {
+        let (ga, ca) = self.node(sp, l, j);
+        if j + 1 == self.nn {
+            // past the largest load: linear continuation
+            return [d + ga, f64::INFINITY, self.force[j], 1.0 / ca, 0.0, 0.0];
+        }
+        let (gb, cb) = self.node(sp, l, j + 1);
+        let (da, db) = (d + ga, d + gb);
+        if j == 0 {
+            // the ramp below the onset force, with the slope k_e(F_on)
+            return [da, db, 0.0, 1.0 / cb, 0.0, 0.0];
+        }
+        let h = db - da;
+        let (a, b) = (self.force[j], self.force[j + 1]);
+        let (ka, kb) = (1.0 / ca, 1.0 / cb);
+        let c2 = (3.0 * (b - a) / h - 2.0 * ka - kb) / h;
+        let c3 = (2.0 * (a - b) / h + ka + kb) / (h * h);
+        [da, db, a, ka, c2, c3]
+    }
+
+    /// F, dF/d delta, d2F/d delta2 of law `l` at `delta_m`, datum `d`, epoch `epoch`,
+    /// starting the cell search at `guess`; and the cell found.
+    #[inline(always)]
+    fn eval(
+        &self,
+        sp: &crate::maps::SpeedWeights,
+        epoch: u64,
+        d: f64,
+        l: usize,
+        delta_m: f64,
+        guess: usize,
+    ) -> ((f64, f64, f64), usize) {
+        let (e, mj, mc) = self.memo[l].get();
+        let inside = |c: &[f64; 6]| c[0] <= delta_m && delta_m < c[1];
+        let (j, c) = if e == epoch && inside(&mc) {
+            (mj, mc)
+        } else {
+            if delta_m < d + self.gap(sp, l, 0) {
+                return ((0.0, 0.0, 0.0), 0);
+            }
+            let mut j = guess.min(self.nn - 1);
+            while j > 0 && d + self.gap(sp, l, j) > delta_m {
+                j -= 1;
+            }
+            while j + 1 < self.nn && d + self.gap(sp, l, j + 1) <= delta_m {
+                j += 1;
+            }
+            let c = self.cell(sp, d, l, j);
+            self.memo[l].set((epoch, j, c));
+            (j, c)
+        };
+        let [d0, _, c0, c1, c2, c3] = c;
+        let x = delta_m - d0;
+        (
+            (
+                c0 + x * (c1 + x * (c2 + x * c3)),
+                c1 + x * (2.0 * c2 + x * (3.0 * c3)),
+                2.0 * c2 + x * (6.0 * c3),
+            ),
+            j,
+        )
+    }
 }
 
 /// What a tooth pair does below the lightest load of a map: the physics that continues the
@@ -230,7 +371,7 @@ pub struct LightLoad {
     pub onset_force_n: f64,
     /// Pair geometry (curvature radii, surface speeds along the path).
     pub pair: GearPair,
-    /// Pinion speed of the lookup (rpm).
+    /// Pinion speed (rpm) of the Moes film; [`MapLaw::new`] uses each speed node of the map.
     pub speed_rpm: f64,
     /// Face width (m), reduced modulus E' (Pa) and log-kernel reference length x0 (m).
     pub face_width_m: f64,
@@ -267,12 +408,12 @@ impl LightLoad {
         )
     }
 
-    /// Moes central film (m) and its dF-derivative (m/N) at (F, s).
-    fn film(&self, force_n: f64, s_m: f64) -> (f64, f64) {
+    /// Moes central film (m) and its dF-derivative (m/N) at (F, s) and `speed_rpm`.
+    fn film(&self, force_n: f64, s_m: f64, speed_rpm: f64) -> (f64, f64) {
         use crate::ehl::reference::{dimensionless_groups, moes_central_film_m};
         let k = self
             .pair
-            .kinematics(s_m, crate::geometry::rpm_to_rad_s(self.speed_rpm));
+            .kinematics(s_m, crate::geometry::rpm_to_rad_s(speed_rpm));
         let h = |f: f64| {
             let g = dimensionless_groups(
                 f / self.face_width_m,
@@ -290,7 +431,7 @@ impl LightLoad {
     }
 }
 
-/// Why a [`MapLaw`] cannot be built.
+/// Why a [`MapLaw`] cannot be built or moved to a speed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LawError {
     /// The onset force lies outside (0, largest map load).
@@ -312,6 +453,19 @@ pub enum LawError {
         h0_m: f64,
         /// Compliance (m/N).
         c_m_per_n: f64,
+    },
+    /// A pinion speed outside the map's speed axis.
+    #[error(
+        "pinion speed {speed_rpm} rpm is outside the map's speeds [{min_rpm}, {max_rpm}] rpm \
+         (maps.speeds_rpm; speed never clamps): build a map whose speeds cover it"
+    )]
+    SpeedOutOfRange {
+        /// Requested speed (rpm).
+        speed_rpm: f64,
+        /// Lowest map speed (rpm).
+        min_rpm: f64,
+        /// Highest map speed (rpm).
+        max_rpm: f64,
     },
 }
 
@@ -443,43 +597,54 @@ impl MapLaw {
     pub fn with_film(mut self, film: SurrogateFilm) -> Self {
         use crate::maps::lookup::{DYNAMIC_COMPLIANCE, H0, SQUEEZE};
         self.film = film;
-        self.arms.clear();
+        for n in &mut self.nodes {
+            n.arms.clear();
+        }
         if let (SurrogateFilm::Relaxation { probe_step_s }, true) = (film, self.lookup.lubricated) {
-            let lk = &self.lookup;
-            for c in 0..2 {
-                for (k, &s) in lk.positions_m().iter().enumerate() {
-                    let k_li = self.table.k_li_n_per_m(s, c == 1);
-                    for j in 0..lk.load_nodes() {
-                        let arm = FilmArm::from_film(
-                            lk.node(k, j, H0).2,
-                            lk.node(k, j, SQUEEZE).1,
-                            lk.node(k, j, DYNAMIC_COMPLIANCE).1,
-                            probe_step_s,
-                            k_li,
-                        );
-                        let k1 = arm.stiffness_n_per_m;
-                        self.arms.push(if k1 > 0.0 {
-                            [k1, k1 * arm.relaxation_time_s]
-                        } else {
-                            [0.0, 0.0]
-                        });
+            let run_rpm = self.lookup.speed_rpm();
+            let speeds = self.lookup.speed_axis().nodes_rpm().to_vec();
+            for (node, &rpm) in self.nodes.iter_mut().zip(&speeds) {
+                self.lookup
+                    .set_speed_rpm(rpm)
+                    .expect("a node of the map's own speed axis");
+                let lk = &self.lookup;
+                for c in 0..2 {
+                    for (k, &s) in lk.positions_m().iter().enumerate() {
+                        let k_li = self.table.k_li_n_per_m(s, c == 1);
+                        for j in 0..lk.load_nodes() {
+                            let arm = FilmArm::from_film(
+                                lk.node(k, j, H0).2,
+                                lk.node(k, j, SQUEEZE).1,
+                                lk.node(k, j, DYNAMIC_COMPLIANCE).1,
+                                probe_step_s,
+                                k_li,
+                            );
+                            let k1 = arm.stiffness_n_per_m;
+                            node.arms.push(if k1 > 0.0 {
+                                [k1, k1 * arm.relaxation_time_s]
+                            } else {
+                                [0.0, 0.0]
+                            });
+                        }
                     }
                 }
             }
+            self.lookup
+                .set_speed_rpm(run_rpm)
+                .expect("the law's own speed");
         }
         self
     }
 
     /// Law over `lookup` with the structural `table`, continued below the map's lightest load
-    /// by `light` (see [`MapLaw`]).
+    /// by `light` (see [`MapLaw`]), at the lookup's speed.
     pub fn new(
-        lookup: crate::maps::MapLookup,
+        mut lookup: crate::maps::MapLookup,
         table: StiffnessTable,
         coulomb_mu: Option<f64>,
         light: &LightLoad,
     ) -> Result<Self, LawError> {
-        use crate::maps::lookup::{H0, H_C};
-        let (f_min, f_max) = lookup.load_range_n();
+        let (_, f_max) = lookup.load_range_n();
         let f_on = light.onset_force_n;
         if !(f_on > 0.0 && f_on < f_max) {
             return Err(LawError::OnsetOutsideMap {
@@ -487,6 +652,100 @@ impl MapLaw {
                 max_n: f_max,
             });
         }
+        let np = lookup.positions_m().len();
+        let run_rpm = lookup.speed_rpm();
+        let speeds = lookup.speed_axis().nodes_rpm().to_vec();
+        let ns = speeds.len();
+        let mut nodes = Vec::with_capacity(ns);
+        let mut forward = Vec::with_capacity(ns);
+        for &rpm in &speeds {
+            lookup
+                .set_speed_rpm(rpm)
+                .expect("a node of the map's own speed axis");
+            let (node, fw, force) = Self::node_tables(&lookup, &table, light, rpm)?;
+            nodes.push(node);
+            forward.push((fw, force));
+        }
+        lookup
+            .set_speed_rpm(run_rpm)
+            .expect("the lookup's own speed");
+        let mut datum_max = nodes.iter().fold(0.0f64, |m, n| m.max(n.datum_m));
+        let blend = (ns > 1).then(|| {
+            let force = forward[0].1.clone();
+            let nn = force.len();
+            let laws = 2 * np;
+            let ns4 = ns.max(4);
+            let mut gc = vec![[0.0; 2]; laws * nn * ns4];
+            for (i, (fw, _)) in forward.iter().enumerate() {
+                for (l, (g, c)) in fw.iter().enumerate() {
+                    for j in 0..nn {
+                        gc[(l * nn + j) * ns4 + i] = [g[j], c[j]];
+                    }
+                }
+            }
+            let mut b = Blended {
+                ns: ns4,
+                nn,
+                force,
+                gc,
+                cand_range: Vec::with_capacity(ns - 1),
+                candidates: Vec::new(),
+                memo: vec![std::cell::Cell::new((0, 0, [0.0; 6])); laws],
+            };
+            // the laws that hold the largest onset gap somewhere in each speed cell (sampled
+            // at 65 speeds per cell; the onset gaps are smooth in speed)
+            let axis = lookup.speed_axis().clone();
+            for c in 0..ns - 1 {
+                let start = b.candidates.len();
+                for t in 0..=64 {
+                    let sp = axis.in_cell(0.0, c, t as f64 / 64.0);
+                    let (mut best, mut arg) = (f64::NEG_INFINITY, 0);
+                    for l in 0..laws {
+                        let v = -b.gap(&sp, l, 0);
+                        if v > best {
+                            (best, arg) = (v, l);
+                        }
+                    }
+                    datum_max = datum_max.max(best);
+                    if !b.candidates[start..].contains(&(arg as u32)) {
+                        b.candidates.push(arg as u32);
+                    }
+                }
+                b.cand_range.push((start, b.candidates.len()));
+            }
+            b
+        });
+        let mut law = Self {
+            f_max,
+            clamps: lookup.clamps(),
+            speed: *lookup.speed_weights(),
+            lookup,
+            table,
+            coulomb_mu,
+            film: SurrogateFilm::QuasiStatic,
+            datum_m: 0.0,
+            datum_max_m: datum_max,
+            nodes,
+            blend,
+            np,
+            epoch: 1,
+        };
+        law.datum_m = law.datum_at_speed();
+        Ok(law)
+    }
+
+    /// The tables of one speed node (the lookup at that node): the law's node, the forward
+    /// law's node data per law (g, dg/dF) with the onset first, and the node forces.
+    #[allow(clippy::type_complexity)]
+    fn node_tables(
+        lookup: &crate::maps::MapLookup,
+        table: &StiffnessTable,
+        light: &LightLoad,
+        speed_rpm: f64,
+    ) -> Result<(LawNode, Vec<(Vec<f64>, Vec<f64>)>, Vec<f64>), LawError> {
+        use crate::maps::lookup::{H0, H_C};
+        let (f_min, f_max) = lookup.load_range_n();
+        let f_on = light.onset_force_n;
         let nl = lookup.load_nodes();
         let np = lookup.positions_m().len();
         // the law's load nodes: F_on, geometric nodes (ratio <= 1.1) up to F_min where the
@@ -501,7 +760,7 @@ impl MapLaw {
         loads.extend((first_map..nl).map(|j| lookup.node(0, j, H0).0));
         let nn = loads.len();
         let n_pre = nn - (nl - first_map);
-        // per law: gap closures g(F) (m) and slopes k_e (N/m) at the nodes
+        // per law: gap closures g(F) (m), slopes k_e (N/m) and compliances 1/k_e at the nodes
         let mut gaps = Vec::with_capacity(2 * np);
         for c in 0..2 {
             for (k, &s) in lookup.positions_m().iter().enumerate() {
@@ -509,9 +768,10 @@ impl MapLaw {
                 let (_, h0_min, _) = lookup.node(k, 0, H0);
                 let hc_min = lookup.node(k, 0, H_C).1;
                 let (e_min, _) = light.dry(f_min, s);
-                let (film_min, _) = light.film(f_min, s);
+                let (film_min, _) = light.film(f_min, s, speed_rpm);
                 let mut g = Vec::with_capacity(nn + 1);
                 let mut ke = Vec::with_capacity(nn + 1);
+                let mut comp = Vec::with_capacity(nn + 1);
                 for (i, &f) in loads.iter().enumerate() {
                     let (h0, dh0) = if i >= n_pre {
                         // a map node
@@ -527,7 +787,7 @@ impl MapLaw {
                     } else if lookup.lubricated {
                         // film by the Moes ratio, elastic part by the dry closed form
                         let (e, de) = light.dry(f, s);
-                        let (h, dh) = light.film(f, s);
+                        let (h, dh) = light.film(f, s, speed_rpm);
                         let scale = hc_min / film_min;
                         (
                             h0_min + (e - e_min) - scale * (h - film_min),
@@ -547,12 +807,13 @@ impl MapLaw {
                     }
                     g.push(f / k_li + h0);
                     ke.push(1.0 / (1.0 / k_li + dh0));
+                    comp.push(1.0 / k_li + dh0);
                 }
-                gaps.push((g, ke));
+                gaps.push((g, ke, comp));
             }
         }
         // the onset of each law: the ramp with slope k_e(F_on) ending at (g(F_on), F_on)
-        let onset_gap: Vec<f64> = gaps.iter().map(|(g, ke)| g[0] - f_on / ke[0]).collect();
+        let onset_gap: Vec<f64> = gaps.iter().map(|(g, ke, _)| g[0] - f_on / ke[0]).collect();
         let datum = onset_gap.iter().fold(0.0f64, |m, &g0| m.max(-g0));
         let mut inverse = InverseLaws {
             stride: nn + 2,
@@ -562,34 +823,113 @@ impl MapLaw {
         };
         let mut force = vec![0.0];
         force.extend_from_slice(&loads);
-        for ((g, ke), &g0) in gaps.iter().zip(onset_gap.iter()) {
+        let mut forward = Vec::with_capacity(2 * np);
+        for ((g, ke, comp), &g0) in gaps.iter().zip(onset_gap.iter()) {
             let mut delta = vec![datum + g0];
             delta.extend(g.iter().map(|x| datum + x));
             let mut k_e = vec![ke[0]];
             k_e.extend_from_slice(ke);
             inverse.push(&delta, &force, &k_e);
+            let mut fg = vec![g0];
+            fg.extend_from_slice(g);
+            let mut fc = vec![comp[0]];
+            fc.extend_from_slice(comp);
+            forward.push((fg, fc));
         }
-        Ok(Self {
-            f_max,
-            clamps: lookup.clamps(),
-            lookup,
-            table,
-            coulomb_mu,
-            film: SurrogateFilm::QuasiStatic,
-            arms: Vec::new(),
-            inverse,
-            np,
-            datum_m: datum,
-            onset_m: onset_gap.iter().map(|g0| datum + g0).collect(),
-        })
+        Ok((
+            LawNode {
+                inverse,
+                datum_m: datum,
+                onset_m: onset_gap.iter().map(|g0| datum + g0).collect(),
+                arms: Vec::new(),
+            },
+            forward,
+            force,
+        ))
+    }
+
+    /// Move the law to pinion speed `rpm` (per time step of a run with varying speed: O(1),
+    /// no allocation). Afterwards every [`PairLaw`] method answers at that speed, including
+    /// the film allowance [`PairLaw::gap_datum_m`] (films grow with speed) and the onsets.
+    /// An error names the speed and the map's speed range (speed never clamps).
+    #[inline]
+    pub fn set_speed_rpm(&mut self, rpm: f64) -> Result<(), LawError> {
+        if rpm.to_bits() == self.speed.rpm.to_bits() {
+            return Ok(());
+        }
+        if let Err(e) = self.lookup.set_speed_rpm(rpm) {
+            let (min_rpm, max_rpm) = match e {
+                crate::maps::MapError::SpeedOutOfRange { min, max, .. } => (min, max),
+                _ => self.lookup.speed_axis().range_rpm(),
+            };
+            return Err(LawError::SpeedOutOfRange {
+                speed_rpm: rpm,
+                min_rpm,
+                max_rpm,
+            });
+        }
+        self.speed = *self.lookup.speed_weights();
+        self.epoch += 1;
+        self.datum_m = self.datum_at_speed();
+        Ok(())
+    }
+
+    /// The film allowance D at the current speed: the largest onset gap over all laws.
+    #[inline]
+    fn datum_at_speed(&self) -> f64 {
+        let sp = &self.speed;
+        match (sp.node, &self.blend) {
+            (Some(i), _) => self.nodes[i].datum_m,
+            (None, Some(b)) => {
+                let (a, e) = b.cand_range[sp.cell];
+                b.candidates[a..e]
+                    .iter()
+                    .fold(0.0f64, |m, &l| m.max(-b.gap(sp, l as usize, 0)))
+            }
+            (None, None) => self.nodes[0].datum_m,
+        }
+    }
+
+    /// Current pinion speed (rpm).
+    pub fn speed_rpm(&self) -> f64 {
+        self.speed.rpm
+    }
+
+    /// The speeds the law accepts (rpm): the map's speed range (the dry law: any).
+    pub fn speed_range_rpm(&self) -> (f64, f64) {
+        if self.lookup.lubricated {
+            self.lookup.speed_axis().range_rpm()
+        } else {
+            (0.0, f64::INFINITY)
+        }
+    }
+
+    /// The largest film allowance D over the map's speed range (m): what eq. 2's backlash
+    /// must exceed for a run over the whole range.
+    pub fn max_gap_datum_m(&self) -> f64 {
+        self.datum_max_m
+    }
+
+    /// Onset deflections of laws `l` and `l + 1` at the current speed (m).
+    #[inline(always)]
+    fn onsets(&self, l: usize) -> (f64, f64) {
+        let sp = &self.speed;
+        match (sp.node, &self.blend) {
+            (Some(i), _) => (self.nodes[i].onset_m[l], self.nodes[i].onset_m[l + 1]),
+            (None, Some(b)) => (
+                self.datum_m + b.gap(sp, l, 0),
+                self.datum_m + b.gap(sp, l + 1, 0),
+            ),
+            (None, None) => (self.nodes[0].onset_m[l], self.nodes[0].onset_m[l + 1]),
+        }
     }
 
     /// eq. 2's h_c^max of the pair at `s_m` (m): the film gap -g_0 at which it starts to
-    /// carry load (linear in position between the nodes).
+    /// carry load (linear in position between the nodes), at the current speed.
     pub fn film_onset_gap_m(&self, s_m: f64, cracked: bool) -> f64 {
         let (k, w) = self.lookup.position_cell(s_m);
         let l = cracked as usize * self.np + k;
-        let (a, b) = (self.onset_m[l], self.onset_m[l + 1]);
+        let (a, b) = self.onsets(l);
         self.datum_m - (a + w * (b - a))
     }
 }
@@ -603,7 +943,7 @@ impl PairLaw for MapLaw {
     fn onset_m(&self, s_m: f64, cracked: bool) -> (f64, f64) {
         let (k, w) = self.lookup.position_cell(s_m);
         let l = cracked as usize * self.np + k;
-        let (a, b) = (self.onset_m[l], self.onset_m[l + 1]);
+        let (a, b) = self.onsets(l);
         if w <= 0.0 {
             (a, a)
         } else if w >= 1.0 {
@@ -630,11 +970,26 @@ impl PairLaw for MapLaw {
     ) -> Result<(f64, f64, f64), String> {
         let (k, w) = self.lookup.position_cell(s_m);
         let l = cracked as usize * self.np + k;
-        let inv = &self.inverse;
-        if delta_m <= self.onset_m[l].min(self.onset_m[l + 1]) {
-            return Ok((0.0, 0.0, 0.0));
-        }
-        let [(f0, d0, e0), (f1, d1, e1)] = inv.eval_pair(l, delta_m);
+        let sp = &self.speed;
+        let [(f0, d0, e0), (f1, d1, e1)] = match (sp.node, &self.blend) {
+            (None, Some(b)) => {
+                let (oa, ob) = self.onsets(l);
+                if delta_m <= oa.min(ob) {
+                    return Ok((0.0, 0.0, 0.0));
+                }
+                let guess = b.memo[l].get().1;
+                let (x, j) = b.eval(sp, self.epoch, self.datum_m, l, delta_m, guess);
+                let (y, _) = b.eval(sp, self.epoch, self.datum_m, l + 1, delta_m, j);
+                [x, y]
+            }
+            _ => {
+                let nd = &self.nodes[sp.node.unwrap_or(0)];
+                if delta_m <= nd.onset_m[l].min(nd.onset_m[l + 1]) {
+                    return Ok((0.0, 0.0, 0.0));
+                }
+                nd.inverse.eval_pair(l, delta_m)
+            }
+        };
         let f = f0 + w * (f1 - f0);
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
             return Err(format!(
@@ -678,20 +1033,29 @@ impl PairLaw for MapLaw {
 
     #[inline(always)]
     fn film_arm(&self, s_m: f64, cracked: bool, force_n: f64) -> Result<FilmArm, String> {
-        if self.arms.is_empty() {
+        if self.nodes[0].arms.is_empty() {
             return Ok(FilmArm::NONE);
         }
         let (k, w) = self.lookup.position_cell(s_m);
         let (j, t) = self.lookup.load_fraction(force_n);
         let nl = self.lookup.load_nodes();
         let l = (cracked as usize * self.np + k) * nl + j;
-        let a = &self.arms;
-        let mix = |i: usize| {
+        let mix = |a: &[[f64; 2]], i: usize| {
             let at = |n: usize| a[n][i] + t * (a[n + 1][i] - a[n][i]);
             let (v0, v1) = (at(l), at(l + nl));
             v0 + w * (v1 - v0)
         };
-        let (k1, eta) = (mix(0), mix(1));
+        let sp = &self.speed;
+        let (k1, eta) = match sp.node {
+            Some(i) => {
+                let a = &self.nodes[i].arms;
+                (mix(a, 0), mix(a, 1))
+            }
+            None => (
+                sp.blend(|i| mix(&self.nodes[i].arms, 0)),
+                sp.blend(|i| mix(&self.nodes[i].arms, 1)),
+            ),
+        };
         Ok(if k1 > 0.0 && eta > 0.0 {
             FilmArm {
                 stiffness_n_per_m: k1,

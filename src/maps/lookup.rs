@@ -1,13 +1,16 @@
-//! Map interpolation for the time loop: every contact quantity at (load, position) for one
-//! pinion speed, with its derivative in load, no allocation per call.
+//! Map interpolation for the time loop: every contact quantity at (load, position) and the
+//! current pinion speed, with its derivative in load, no allocation per call.
 //!
 //! Along the load axis the interpolation variable is u = ln F (the contact quantities vary
 //! like powers of the load). The rigid-body approach h0 is a cubic Hermite interpolant that
 //! uses the solver's exact compliance dh0/dF at the nodes (eq. 9), so h0 is C1 in load and
 //! its derivative, the compliance the dynamics use, is continuous: load sharing by eq. 12
 //! has no jumps. The other quantities use monotone cubic (Fritsch-Carlson) slopes. Along the
-//! position axis the interpolation is linear. Outside the map: an error, or the edge values
-//! when clamping is asked for (h0 is then continued linearly with the edge compliance).
+//! position axis the interpolation is linear. Along the speed axis ([`SpeedAxis`]): the cubic
+//! in ln(speed) through the four nearest nodes, the same weights for every quantity, set once
+//! per time step by [`MapLookup::set_speed_rpm`]. Outside the load and position axes: an
+//! error, or the edge values when clamping is asked for (h0 is then continued linearly with
+//! the edge compliance); outside the speed axis always an error.
 
 use super::store::{ContactMap, MapError};
 
@@ -53,20 +56,25 @@ pub struct ContactSample {
     pub dynamic_compliance_m_per_n: f64,
 }
 
-/// Interpolating view of one speed of a map, lubricated or dry.
+/// Interpolating view of a map, lubricated or dry, at a pinion speed that may change at
+/// every time step ([`MapLookup::set_speed_rpm`]). The tables of every speed node are kept;
+/// at a node speed the lookup reads that node's tables alone (the same numbers as a map of
+/// that one speed), between nodes it blends the bracketing nodes with the weights of
+/// [`SpeedAxis`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapLookup {
     /// ln of the load axis.
     u: Vec<f64>,
     /// Position axis (m).
     s: Vec<f64>,
-    /// values[k * nl + j][q]
+    /// values[(i * np + k) * nl + j][q] at speed node i.
     values: Vec<[f64; NQ]>,
     /// d value / du at the nodes, same layout.
     slopes: Vec<[f64; NQ]>,
-    /// The load-column Hermite cubics in power form of t: coef[(k * (nl - 1) + j) * NQ + q]
-    /// = [c0, c1, c2, c3] with value c0 + c1 t + c2 t^2 + c3 t^3 on load cell j of position
-    /// node k (the time loop's path evaluates them by Horner, no division).
+    /// The load-column Hermite cubics in power form of t:
+    /// coef[((i * np + k) * (nl - 1) + j) * NQ + q] = [c0, c1, c2, c3] with value
+    /// c0 + c1 t + c2 t^2 + c3 t^3 on load cell j of position node k at speed node i (the time
+    /// loop's path evaluates them by Horner, no division).
     coef: Vec<[f64; 4]>,
     /// 1 / (u[j + 1] - u[j]) per load cell.
     inv_h: Vec<f64>,
@@ -83,6 +91,180 @@ pub struct MapLookup {
     range: (f64, f64),
     /// Last two (s, cell, weight) answers of `position_cell`.
     cell_memo: std::cell::Cell<[(f64, usize, f64); 2]>,
+    /// The speed axis (lubricated: the map's speeds; dry: one node, as the dry contact does
+    /// not depend on speed).
+    axis: SpeedAxis,
+    /// Weights at the current speed.
+    speed: SpeedWeights,
+    /// Strides of one speed node in `values` and `coef`.
+    vstride: usize,
+    cstride: usize,
+}
+
+/// Where a speed lies on a map's speed axis and how the nodes are weighted there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedWeights {
+    /// Pinion speed (rpm).
+    pub rpm: f64,
+    /// The speed node that answers alone (the speed is that node within 1e-9 relative).
+    pub node: Option<usize>,
+    /// First of the `n` nodes blended with the weights `w[..n]` (sum 1).
+    pub first: usize,
+    /// Number of nodes blended (1 to 4).
+    pub n: usize,
+    /// Node weights (zero beyond `n`: tables padded to four speed nodes can always blend
+    /// four).
+    pub w: [f64; 4],
+    /// Speed cell: nodes `cell` and `cell + 1` bracket the speed.
+    pub cell: usize,
+}
+
+impl SpeedWeights {
+    fn at_node(rpm: f64, node: usize, cell: usize) -> Self {
+        Self {
+            rpm,
+            node: Some(node),
+            first: node,
+            n: 1,
+            w: [1.0, 0.0, 0.0, 0.0],
+            cell,
+        }
+    }
+
+    /// sum_m w_m x(first + m) over the blended nodes.
+    #[inline(always)]
+    pub fn blend(&self, x: impl Fn(usize) -> f64) -> f64 {
+        let mut v = 0.0;
+        for m in 0..self.n {
+            v += self.w[m] * x(self.first + m);
+        }
+        v
+    }
+}
+
+/// A map's speed axis. The interpolation variable is x = ln(speed): the film and the
+/// Couette part of the shear vary like powers of the entrainment speed (h_c ~ u^0.67 by the
+/// Moes formula at heavy loads, ~ u at light loads where the film is rigid-isoviscous,
+/// docs/physics.md), which are smooth in ln u. The interpolant is the cubic through the four
+/// nodes around the speed cell (the cell's nodes and one more on each side; at the ends the
+/// four end nodes): error O(dx^4), about 0.94 dx^4 / 24 of the fourth derivative in the end
+/// cells, 0.56 dx^4 / 24 inside, i.e. 0.24 % and 0.14 % for h ~ u at dx = ln 1.65. A cubic
+/// Hermite with parabolic node slopes (C1) erred 1.4 % in h0 and h_c at light load in the end
+/// cell at dx = ln 1.78 (tests/maps_speed.rs): its slopes are only O(dx^2). The weights are
+/// linear in the node values, so every quantity uses one set of at most four weights per
+/// speed; continuous at the nodes (kinks in the speed derivative there are harmless to the
+/// dynamics, which never differentiate in speed). Three nodes: the parabola; two: linear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedAxis {
+    rpm: Vec<f64>,
+    x: Vec<f64>,
+    /// 1 / prod_{k != i} (x_i - x_k) of the four-node window starting at each node.
+    inv_den: Vec<[f64; 4]>,
+}
+
+impl SpeedAxis {
+    /// Axis over the strictly ascending speeds `rpm` (at least one).
+    pub fn new(rpm: &[f64]) -> Self {
+        let x: Vec<f64> = rpm.iter().map(|r| r.ln()).collect();
+        let m = x.len().min(4);
+        let inv_den = (0..=x.len() - m)
+            .map(|first| {
+                let xs = &x[first..first + m];
+                let mut d = [0.0; 4];
+                for (i, di) in d.iter_mut().enumerate().take(m) {
+                    let mut v = 1.0;
+                    for (k, &xk) in xs.iter().enumerate() {
+                        if k != i {
+                            v *= xs[i] - xk;
+                        }
+                    }
+                    *di = 1.0 / v;
+                }
+                d
+            })
+            .collect();
+        Self {
+            rpm: rpm.to_vec(),
+            x,
+            inv_den,
+        }
+    }
+
+    /// Speed nodes (rpm).
+    pub fn nodes_rpm(&self) -> &[f64] {
+        &self.rpm
+    }
+
+    /// Speed range (rpm).
+    pub fn range_rpm(&self) -> (f64, f64) {
+        (self.rpm[0], self.rpm[self.rpm.len() - 1])
+    }
+
+    /// Weights at `rpm` (`hint`: a speed cell to try first), or the axis range when `rpm` lies
+    /// outside it: speed never clamps, a run beyond the map's speeds has no data.
+    pub fn weights(&self, rpm: f64, hint: usize) -> Result<SpeedWeights, (f64, f64)> {
+        let (lo, hi) = self.range_rpm();
+        if !(rpm.is_finite() && rpm >= lo * (1.0 - 1e-9) && rpm <= hi * (1.0 + 1e-9)) {
+            return Err((lo, hi));
+        }
+        let n = self.x.len();
+        if n == 1 {
+            return Ok(SpeedWeights::at_node(rpm, 0, 0));
+        }
+        let x = rpm.ln();
+        let last = n - 2;
+        let holds = |c: usize| c <= last && self.x[c] <= x && (x < self.x[c + 1] || c == last);
+        let c = if holds(hint) {
+            hint
+        } else if holds(hint + 1) {
+            hint + 1
+        } else {
+            self.x
+                .partition_point(|&a| a <= x)
+                .saturating_sub(1)
+                .min(last)
+        };
+        for p in [c, c + 1] {
+            if (x - self.x[p]).abs() <= 1e-9 {
+                return Ok(SpeedWeights::at_node(rpm, p, c));
+            }
+        }
+        Ok(self.at_x(rpm, c, x.clamp(self.x[c], self.x[c + 1])))
+    }
+
+    /// Weights at the fraction `tau` in [0, 1] of ln speed across speed cell `c` (blended
+    /// even at its ends).
+    pub fn in_cell(&self, rpm: f64, c: usize, tau: f64) -> SpeedWeights {
+        self.at_x(rpm, c, self.x[c] + tau * (self.x[c + 1] - self.x[c]))
+    }
+
+    /// Lagrange weights at x = ln speed of the (up to) four nodes around speed cell `c`.
+    #[inline]
+    fn at_x(&self, rpm: f64, c: usize, x: f64) -> SpeedWeights {
+        let n = self.x.len();
+        let m = n.min(4);
+        let first = c.saturating_sub(1).min(n - m);
+        let xs = &self.x[first..first + m];
+        let den = &self.inv_den[first];
+        let mut w = [0.0; 4];
+        for (i, wi) in w.iter_mut().enumerate().take(m) {
+            let mut v = den[i];
+            for (k, &xk) in xs.iter().enumerate() {
+                if k != i {
+                    v *= x - xk;
+                }
+            }
+            *wi = v;
+        }
+        SpeedWeights {
+            rpm,
+            node: None,
+            first,
+            n: m,
+            w,
+            cell: c,
+        }
+    }
 }
 
 /// Fritsch-Carlson monotone slopes of y over x.
@@ -115,8 +297,9 @@ fn cell(axis: &[f64], x: f64) -> usize {
 }
 
 impl MapLookup {
-    /// View of `map` at `speed_rpm` (an axis value, or between two: linear blend), for the
-    /// lubricated (`true`) or the dry contact. The map must be complete.
+    /// View of `map` at `speed_rpm` (a speed node, or between nodes: see [`SpeedAxis`]), for
+    /// the lubricated (`true`) or the dry contact (independent of speed). The map must be
+    /// complete.
     pub fn new(
         map: &ContactMap,
         speed_rpm: f64,
@@ -126,96 +309,87 @@ impl MapLookup {
         map.require_complete()?;
         let g = &map.grid;
         let (nl, np) = (g.loads_n.len(), g.positions_m.len());
-        let sp = &g.speeds_rpm;
-        let (i0, i1, w) = if sp.len() == 1 || !lubricated {
-            let ok = (speed_rpm - sp[0]).abs() <= 1e-9 * sp[0];
-            if lubricated && !ok {
-                return Err(MapError::SpeedOutOfRange {
-                    value: speed_rpm,
-                    min: sp[0],
-                    max: sp[0],
-                });
-            }
-            (0, 0, 0.0)
+        let axis = if lubricated {
+            SpeedAxis::new(&g.speeds_rpm)
         } else {
-            if !(speed_rpm >= sp[0] && speed_rpm <= sp[sp.len() - 1]) {
-                return Err(MapError::SpeedOutOfRange {
-                    value: speed_rpm,
-                    min: sp[0],
-                    max: sp[sp.len() - 1],
-                });
-            }
-            let i = cell(sp, speed_rpm);
-            (i, i + 1, (speed_rpm - sp[i]) / (sp[i + 1] - sp[i]))
+            SpeedAxis::new(&[speed_rpm])
         };
+        let ns = axis.nodes_rpm().len();
+        // with several speeds the tables hold at least four nodes (zeros past the last), so
+        // the blend of the time loop always runs over four with zero weights to spare
+        let ns_alloc = if ns > 1 { ns.max(4) } else { 1 };
         let u: Vec<f64> = g.loads_n.iter().map(|f| f.ln()).collect();
-        let mut values = vec![[0.0; NQ]; nl * np];
-        for k in 0..np {
-            for j in 0..nl {
-                let v = &mut values[k * nl + j];
-                if lubricated {
-                    let at = |q: usize| {
-                        let a = map.tdc[q][g.flat(i0, j, k)];
-                        let b = map.tdc[q][g.flat(i1, j, k)];
-                        a + w * (b - a)
-                    };
-                    v[H0] = at(0);
-                    v[COMPLIANCE] = at(1);
-                    v[H_C] = at(2);
-                    v[H_MIN] = at(3);
-                    v[H_UP] = at(4);
-                    v[MU] = at(5);
-                    v[P_MAX] = at(6);
-                    v[SQUEEZE] = at(7);
-                    v[DYNAMIC_COMPLIANCE] = at(8);
-                } else {
-                    let di = j * np + k;
-                    v[H0] = map.ddc[0][di];
-                    v[COMPLIANCE] = map.ddc[1][di];
-                    v[P_MAX] = map.ddc[2][di];
+        let mut values = vec![[0.0; NQ]; ns_alloc * nl * np];
+        for i in 0..ns {
+            for k in 0..np {
+                for j in 0..nl {
+                    let v = &mut values[(i * np + k) * nl + j];
+                    if lubricated {
+                        let at = |q: usize| map.tdc[q][g.flat(i, j, k)];
+                        v[H0] = at(0);
+                        v[COMPLIANCE] = at(1);
+                        v[H_C] = at(2);
+                        v[H_MIN] = at(3);
+                        v[H_UP] = at(4);
+                        v[MU] = at(5);
+                        v[P_MAX] = at(6);
+                        v[SQUEEZE] = at(7);
+                        v[DYNAMIC_COMPLIANCE] = at(8);
+                    } else {
+                        let di = j * np + k;
+                        v[H0] = map.ddc[0][di];
+                        v[COMPLIANCE] = map.ddc[1][di];
+                        v[P_MAX] = map.ddc[2][di];
+                    }
                 }
             }
         }
-        let mut slopes = vec![[0.0; NQ]; nl * np];
-        for k in 0..np {
-            for q in 0..NQ {
-                let col: Vec<f64> = (0..nl).map(|j| values[k * nl + j][q]).collect();
-                let m = if q == H0 {
-                    // exact: dh0/du = F dh0/dF
-                    (0..nl)
-                        .map(|j| g.loads_n[j] * values[k * nl + j][COMPLIANCE])
-                        .collect()
-                } else {
-                    monotone_slopes(&u, &col)
-                };
-                for j in 0..nl {
-                    slopes[k * nl + j][q] = m[j];
+        let mut slopes = vec![[0.0; NQ]; ns_alloc * nl * np];
+        for i in 0..ns {
+            for k in 0..np {
+                let o = (i * np + k) * nl;
+                for q in 0..NQ {
+                    let col: Vec<f64> = (0..nl).map(|j| values[o + j][q]).collect();
+                    let m = if q == H0 {
+                        // exact: dh0/du = F dh0/dF
+                        (0..nl)
+                            .map(|j| g.loads_n[j] * values[o + j][COMPLIANCE])
+                            .collect()
+                    } else {
+                        monotone_slopes(&u, &col)
+                    };
+                    for j in 0..nl {
+                        slopes[o + j][q] = m[j];
+                    }
                 }
             }
         }
         let range = (u[0].exp(), u[u.len() - 1].exp());
         let inv_h: Vec<f64> = u.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
-        let mut coef = Vec::with_capacity(np * (nl - 1) * NQ);
-        for k in 0..np {
-            for j in 0..nl - 1 {
-                let h = u[j + 1] - u[j];
-                let (va, vb) = (&values[k * nl + j], &values[k * nl + j + 1]);
-                let (sa, sb) = (&slopes[k * nl + j], &slopes[k * nl + j + 1]);
-                for q in 0..NQ {
-                    let (a, b) = (va[q], vb[q]);
-                    let (ma, mb) = (sa[q] * h, sb[q] * h);
-                    coef.push([
-                        a,
-                        ma,
-                        3.0 * (b - a) - 2.0 * ma - mb,
-                        2.0 * (a - b) + ma + mb,
-                    ]);
+        let mut coef = Vec::with_capacity(ns_alloc * np * (nl - 1) * NQ);
+        for i in 0..ns_alloc {
+            for k in 0..np {
+                let o = (i * np + k) * nl;
+                for j in 0..nl - 1 {
+                    let h = u[j + 1] - u[j];
+                    let (va, vb) = (&values[o + j], &values[o + j + 1]);
+                    let (sa, sb) = (&slopes[o + j], &slopes[o + j + 1]);
+                    for q in 0..NQ {
+                        let (a, b) = (va[q], vb[q]);
+                        let (ma, mb) = (sa[q] * h, sb[q] * h);
+                        coef.push([
+                            a,
+                            ma,
+                            3.0 * (b - a) - 2.0 * ma - mb,
+                            2.0 * (a - b) + ma + mb,
+                        ]);
+                    }
                 }
             }
         }
         let f_nodes = g.loads_n.clone();
         let inv_df = f_nodes.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
-        Ok(Self {
+        let mut out = Self {
             range,
             coef,
             inv_h,
@@ -230,7 +404,61 @@ impl MapLookup {
             slopes,
             clamp,
             lubricated,
-        })
+            speed: SpeedWeights::at_node(axis.nodes_rpm()[0], 0, 0),
+            axis,
+            vstride: np * nl,
+            cstride: np * (nl - 1) * NQ,
+        };
+        out.set_speed_rpm(speed_rpm)?;
+        Ok(out)
+    }
+
+    /// Move the view to pinion speed `rpm`: O(1), no allocation, for every time step of a
+    /// run with varying speed. An error names the speed and the map's range (speed never
+    /// clamps, `maps.clamp` applies to load and position only). The dry contact does not
+    /// depend on speed: any finite positive speed is accepted.
+    #[inline]
+    pub fn set_speed_rpm(&mut self, rpm: f64) -> Result<(), MapError> {
+        if rpm.to_bits() == self.speed.rpm.to_bits() {
+            return Ok(());
+        }
+        if !self.lubricated {
+            if !(rpm.is_finite() && rpm > 0.0) {
+                return Err(MapError::SpeedOutOfRange {
+                    value: rpm,
+                    min: 0.0,
+                    max: f64::INFINITY,
+                });
+            }
+            self.speed.rpm = rpm;
+            return Ok(());
+        }
+        self.speed = self
+            .axis
+            .weights(rpm, self.speed.cell)
+            .map_err(|(min, max)| MapError::SpeedOutOfRange {
+                value: rpm,
+                min,
+                max,
+            })?;
+        Ok(())
+    }
+
+    /// Current pinion speed (rpm).
+    #[inline]
+    pub fn speed_rpm(&self) -> f64 {
+        self.speed.rpm
+    }
+
+    /// Interpolation weights at the current speed.
+    #[inline]
+    pub fn speed_weights(&self) -> &SpeedWeights {
+        &self.speed
+    }
+
+    /// The speed axis (for the dry contact: one node, the construction speed).
+    pub fn speed_axis(&self) -> &SpeedAxis {
+        &self.axis
     }
 
     /// Load range (N).
@@ -249,15 +477,14 @@ impl MapLookup {
         (self.s[0], self.s[self.s.len() - 1])
     }
 
-    /// Hermite value and d/du of quantity `q` along the load column `k` at cell `j`.
+    /// Hermite value and d/du of quantity `q` along the load column `k` at cell `j` of speed
+    /// node `i`.
     #[inline]
-    fn column(&self, k: usize, j: usize, t: f64, h: f64, q: usize) -> (f64, f64) {
+    fn column(&self, i: usize, k: usize, j: usize, t: f64, h: f64, q: usize) -> (f64, f64) {
         let nl = self.u.len();
-        let (a, b) = (&self.values[k * nl + j], &self.values[k * nl + j + 1]);
-        let (ma, mb) = (
-            self.slopes[k * nl + j][q] * h,
-            self.slopes[k * nl + j + 1][q] * h,
-        );
+        let o = i * self.vstride + k * nl;
+        let (a, b) = (&self.values[o + j], &self.values[o + j + 1]);
+        let (ma, mb) = (self.slopes[o + j][q] * h, self.slopes[o + j + 1][q] * h);
         let (t2, t3) = (t * t, t * t * t);
         let v = (2.0 * t3 - 3.0 * t2 + 1.0) * a[q]
             + (t3 - 2.0 * t2 + t) * ma
@@ -271,7 +498,25 @@ impl MapLookup {
         (v, d)
     }
 
-    /// All quantities at load `force_n` (N) and position `s_m` (m).
+    /// [`Self::column`] at the current speed.
+    #[inline]
+    fn column_at_speed(&self, k: usize, j: usize, t: f64, h: f64, q: usize) -> (f64, f64) {
+        let sp = &self.speed;
+        match sp.node {
+            Some(i) => self.column(i, k, j, t, h, q),
+            None => {
+                let (mut v, mut d) = (0.0, 0.0);
+                for m in 0..sp.n {
+                    let (a, b) = self.column(sp.first + m, k, j, t, h, q);
+                    v += sp.w[m] * a;
+                    d += sp.w[m] * b;
+                }
+                (v, d)
+            }
+        }
+    }
+
+    /// All quantities at load `force_n` (N) and position `s_m` (m), at the current speed.
     pub fn sample(&self, force_n: f64, s_m: f64) -> Result<ContactSample, MapError> {
         let (fmin, fmax) = self.load_range_n();
         let (smin, smax) = self.position_range_m();
@@ -313,8 +558,8 @@ impl MapLookup {
         let mut out = [0.0; NQ];
         let mut dout = [0.0; NQ];
         for q in [H0, H_C, H_MIN, H_UP, MU, P_MAX, SQUEEZE, DYNAMIC_COMPLIANCE] {
-            let (v0, d0) = self.column(k, j, t, h, q);
-            let (v1, d1) = self.column(k + 1, j, t, h, q);
+            let (v0, d0) = self.column_at_speed(k, j, t, h, q);
+            let (v1, d1) = self.column_at_speed(k + 1, j, t, h, q);
             out[q] = v0 + ws * (v1 - v0);
             dout[q] = (d0 + ws * (d1 - d0)) / fc; // d/dF = (d/du)/F
         }
@@ -358,16 +603,21 @@ impl MapLookup {
         self.u.len()
     }
 
-    /// Load (N), value and d/dF of quantity `q` at load node `j` of position node `k`.
+    /// Load (N), value and d/dF of quantity `q` at load node `j` of position node `k`, at the
+    /// current speed.
     #[inline]
     pub fn node(&self, k: usize, j: usize, q: usize) -> (f64, f64, f64) {
         let nl = self.u.len();
         let f = self.u[j].exp();
-        (
-            f,
-            self.values[k * nl + j][q],
-            self.slopes[k * nl + j][q] / f,
-        )
+        let at = |i: usize| {
+            let o = i * self.vstride + k * nl + j;
+            (self.values[o][q], self.slopes[o][q])
+        };
+        let (v, m) = match self.speed.node {
+            Some(i) => at(i),
+            None => (self.speed.blend(|i| at(i).0), self.speed.blend(|i| at(i).1)),
+        };
+        (f, v, m / f)
     }
 
     /// Position cell of `s_m` (clamped to the axis): index k and weight of node k + 1. The
@@ -444,10 +694,12 @@ impl MapLookup {
         j
     }
 
-    /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at (`force_n`, `s_m`),
-    /// both clamped to the map (h0 continues linearly in load with its edge slope): the
-    /// time loop's cheap path, one logarithm and two Horner cubics per quantity. Range
-    /// checks are the caller's ([`Self::sample`] does them).
+    /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at
+    /// (`force_n`, `s_m`) and the current speed, both clamped to the map (h0 continues
+    /// linearly in load with its edge slope): the time loop's cheap path, one logarithm and
+    /// two Horner cubics per quantity (between speed nodes the cubics' coefficients are first
+    /// blended over the speed nodes). Range checks are the caller's ([`Self::sample`] does
+    /// them).
     #[inline(always)]
     pub fn some<const N: usize>(&self, force_n: f64, s_m: f64, qs: [usize; N]) -> [(f64, f64); N] {
         let (k, ws) = self.position_cell(s_m);
@@ -460,18 +712,43 @@ impl MapLookup {
         // d/dF = (d/dt) / (h F)
         let scale = inv_h / fc;
         let nc = self.u.len() - 1;
-        let c0 = &self.coef[(k * nc + j) * NQ..][..NQ];
-        let c1 = &self.coef[((k + 1) * nc + j) * NQ..][..NQ];
+        let horner = |c: &[f64; 4]| {
+            (
+                c[0] + t * (c[1] + t * (c[2] + t * c[3])),
+                c[1] + t * (2.0 * c[2] + t * (3.0 * c[3])),
+            )
+        };
         let mut out = [(0.0, 0.0); N];
+        let sp = &self.speed;
+        let (o0, o1) = ((k * nc + j) * NQ, ((k + 1) * nc + j) * NQ);
         for (o, &q) in out.iter_mut().zip(qs.iter()) {
-            let horner = |c: &[f64; 4]| {
-                (
-                    c[0] + t * (c[1] + t * (c[2] + t * c[3])),
-                    c[1] + t * (2.0 * c[2] + t * (3.0 * c[3])),
-                )
+            let ((v0, d0), (v1, d1)) = match sp.node {
+                Some(i) => {
+                    let b = i * self.cstride;
+                    (
+                        horner(&self.coef[b + o0 + q]),
+                        horner(&self.coef[b + o1 + q]),
+                    )
+                }
+                None => {
+                    // the speed-blended cubics of the two position columns (four nodes, the
+                    // tables are padded)
+                    let (mut c0, mut c1) = ([0.0; 4], [0.0; 4]);
+                    let b = sp.first * self.cstride;
+                    let nodes = &self.coef[b..b + 3 * self.cstride + o1 + q + 1];
+                    for m in 0..4 {
+                        let (a0, a1) = (
+                            &nodes[m * self.cstride + o0 + q],
+                            &nodes[m * self.cstride + o1 + q],
+                        );
+                        for r in 0..4 {
+                            c0[r] += sp.w[m] * a0[r];
+                            c1[r] += sp.w[m] * a1[r];
+                        }
+                    }
+                    (horner(&c0), horner(&c1))
+                }
             };
-            let (v0, d0) = horner(&c0[q]);
-            let (v1, d1) = horner(&c1[q]);
             let d = (d0 + ws * (d1 - d0)) * scale;
             let mut v = v0 + ws * (v1 - v0);
             if q == H0 {

@@ -19,5 +19,5 @@ pub mod store;
 
 pub use build::{solve_point, PointResult};
 pub use grid::MapGrid;
-pub use lookup::{ContactSample, MapLookup};
+pub use lookup::{ContactSample, MapLookup, SpeedAxis, SpeedWeights};
 pub use store::{ContactMap, MapError};
