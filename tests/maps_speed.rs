@@ -16,8 +16,8 @@ use tribogear::maps::{MapGrid, MapLookup, SpeedAxis};
 #[path = "../benches/common/mod.rs"]
 mod bench_common;
 
-/// Speed nodes of the test map: 500 to 6000 rpm in ratios of at most 1.58 with the paper's
-/// 2400 rpm a node.
+/// Speed nodes of the test map: those of configs/envelope.toml, 500 to 6000 rpm in ratios of
+/// at most 1.58 with the paper's 2400 rpm a node.
 const SPEEDS: [f64; 7] = [500.0, 750.0, 1100.0, 1600.0, 2400.0, 3800.0, 6000.0];
 
 fn tiny(speeds: &[f64]) -> Config {
@@ -296,6 +296,46 @@ fn speeds_outside_the_map_are_refused_naming_speed_and_range() {
     // the law stays usable at its last valid speed
     assert_eq!(l.speed_rpm(), 1500.0);
     l.set_speed_rpm(2400.0).unwrap();
+}
+
+/// configs/envelope.toml: its speed nodes are the ones tested above, its load axis the
+/// default map's, and over the whole speed range the film allowance D (the largest onset film,
+/// growing with speed) stays below eq. 2's backlash, so the law is usable at every speed
+/// (on the tiny grid: the onset film comes from the light-load extension, not the grid).
+#[test]
+fn the_envelope_config_covers_its_speeds_with_onset_films_below_the_backlash() {
+    let mut cfg =
+        Config::from_toml_str(include_str!("../configs/envelope.toml"), "envelope.toml").unwrap();
+    assert_eq!(cfg.maps.speeds_rpm, SPEEDS.to_vec());
+    let paper = Config::paper();
+    assert_eq!(
+        (cfg.maps.load_min_n, cfg.maps.load_max_n),
+        (paper.maps.load_min_n, paper.maps.load_max_n)
+    );
+    let tiny = tiny(&SPEEDS);
+    cfg.maps.load_points = tiny.maps.load_points;
+    cfg.maps.position_points = tiny.maps.position_points;
+    cfg.maps.crack_severities = tiny.maps.crack_severities.clone();
+    cfg.ehl.nodes = tiny.ehl.nodes;
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let mut l = law(&cfg, &map, SPEEDS[0]);
+    let mut datum = Vec::new();
+    for &rpm in &SPEEDS {
+        l.set_speed_rpm(rpm).unwrap();
+        datum.push(l.gap_datum_m());
+    }
+    eprintln!(
+        "film allowance D at {SPEEDS:?} rpm: {datum:?} m, max over the range {:e} m",
+        l.max_gap_datum_m()
+    );
+    assert!(datum.windows(2).all(|w| w[1] > w[0]), "D grows with speed");
+    assert!(l.max_gap_datum_m() >= datum[datum.len() - 1]);
+    assert!(
+        l.max_gap_datum_m() < cfg.gear.backlash_m,
+        "D {:e} m reaches the backlash {:e} m",
+        l.max_gap_datum_m(),
+        cfg.gear.backlash_m
+    );
 }
 
 /// Step cost with varying speed, for instruction counts under callgrind (repeatable, unlike
