@@ -310,9 +310,10 @@ pub fn map_law(
         &LightLoad::from_config(cfg, &pair),
     )?
     .with_film(SurrogateFilm::from_config(cfg));
-    if law.gap_datum_m() >= cfg.gear.backlash_m {
+    // over every speed of the map: a profile run moves through them
+    if law.max_gap_datum_m() >= cfg.gear.backlash_m {
         return Err(CaseError::OnsetFilmExceedsBacklash {
-            film_m: law.gap_datum_m(),
+            film_m: law.max_gap_datum_m(),
             onset_n: cfg.dynamics.contact_onset_force_n,
             backlash_m: cfg.gear.backlash_m,
         });
@@ -349,6 +350,17 @@ fn simulate_with(
     profile: Option<Arc<Profile>>,
     progress: impl FnMut(u64, u64),
 ) -> Result<Simulation, CaseError> {
+    // a profile run starts at the profile's first speed (the map law is built there)
+    let at_start;
+    let cfg = match &profile {
+        Some(p) => {
+            let mut c = cfg.clone();
+            c.operating.pinion_speed_rpm = p.points()[0].speed_rpm;
+            at_start = c;
+            &at_start
+        }
+        None => cfg,
+    };
     let model = cfg.simulation.model;
     let mut cs = CaseSetup::new(cfg)?;
     if let Some(p) = &profile {

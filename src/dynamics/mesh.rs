@@ -434,6 +434,17 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
                 self.omega_pinion_rad_s = op.omega_rad_s;
                 self.law
                     .set_speed_rpm(op.omega_rad_s * 60.0 / std::f64::consts::TAU)?;
+                // the film allowance D follows the speed; the remembered deflections move with
+                // it so that the physical gap closure delta - D they stand for is unchanged
+                let d = self.law.gap_datum_m();
+                if d != self.gap_datum_m {
+                    let shift = d - self.gap_datum_m;
+                    self.gap_datum_m = d;
+                    self.last_delta_m += shift;
+                    for m in self.last_arm_delta.iter_mut().filter(|m| m.0 != u32::MAX) {
+                        m.1 += shift;
+                    }
+                }
                 self.theta0_rad + op.angle_rad
             }
         };
