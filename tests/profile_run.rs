@@ -130,3 +130,66 @@ fn profile_leaving_the_map_speeds_is_refused_with_speed_and_range() {
     let r = simulate_profile(&dry, Some(&map), Arc::new(p), |_, _| {}).unwrap();
     assert!((r.record.speed_rpm.last().unwrap() - 1200.0).abs() < 1.0);
 }
+
+/// TDC through a run-up on a three-speed map: the law follows the speed axis every step. The
+/// central film grows with the entrainment speed (EHL line contact, h_c ~ u^0.67-0.73: Dowson-
+/// Higginson / Pan-Hamrock, docs/physics.md), so the mean recorded film at the end of a ramp
+/// over 1800 -> 3000 rpm exceeds the start's by about (3000/1800)^0.7 = 1.43 at an equal load.
+#[test]
+fn tdc_run_up_film_follows_the_speed_axis() {
+    let mut cfg = tiny(ContactModel::Tdc);
+    cfg.crack.severity = 0.0;
+    cfg.maps.speeds_rpm = vec![1800.0, 2400.0, 3000.0];
+    let map = tribogear::maps::store::ContactMap::build_in_memory(&cfg, None).unwrap();
+    let tp = cfg.operating.pinion_torque_n_m;
+    let pts = vec![
+        ProfilePoint {
+            t_s: 0.0,
+            speed_rpm: 1800.0,
+            torque_n_m: tp,
+        },
+        ProfilePoint {
+            t_s: 0.05,
+            speed_rpm: 1800.0,
+            torque_n_m: tp,
+        },
+        ProfilePoint {
+            t_s: 0.35,
+            speed_rpm: 3000.0,
+            torque_n_m: tp,
+        },
+        ProfilePoint {
+            t_s: 0.4,
+            speed_rpm: 3000.0,
+            torque_n_m: tp,
+        },
+    ];
+    let sim = simulate_profile(
+        &cfg,
+        Some(&map),
+        Arc::new(Profile::new(pts, "up").unwrap()),
+        |_, _| {},
+    )
+    .unwrap();
+    let r = &sim.record;
+    // mean central film of the loaded pairs over a window
+    let film = |lo: f64, hi: f64| {
+        let (mut sum, mut n) = (0.0, 0);
+        for i in 0..r.t.len() {
+            if r.t[i] > lo && r.t[i] < hi {
+                for j in 0..2 {
+                    if r.tooth_force[i][j] > 1000.0 {
+                        sum += r.h_c[i][j];
+                        n += 1;
+                    }
+                }
+            }
+        }
+        sum / n as f64
+    };
+    let (early, late) = (film(0.02, 0.05), film(0.36, 0.4));
+    let ratio = late / early;
+    eprintln!("run-up film: {early:.3e} m at 1800 rpm, {late:.3e} m at 3000 rpm, ratio {ratio:.3}");
+    assert!(ratio > 1.3 && ratio < 1.56, "{ratio}");
+    assert!(r.dte.iter().all(|x| x.is_finite()));
+}
