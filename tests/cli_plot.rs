@@ -96,11 +96,13 @@ fn check_both(stem: &Path, title: &str) {
     );
 }
 
-/// No temporary file left next to the outputs.
-fn no_temporaries(dir: &Path) {
+/// No temporary file left next to the outputs named `stems` (only those: the other tests of
+/// this file write into the same directory at the same time).
+fn no_temporaries(dir: &Path, stems: &[&str]) {
     for e in std::fs::read_dir(dir).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().into_owned();
-        assert!(!n.contains(".tmp"), "temporary file left: {n}");
+        let ours = stems.iter().any(|s| n.starts_with(&format!("{s}.")));
+        assert!(!(ours && n.contains(".tmp")), "temporary file left: {n}");
     }
 }
 
@@ -152,7 +154,7 @@ fn plot_timeseries_png_and_svg() {
     ]);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("mesh force") && text.contains("kN"));
-    no_temporaries(&i.dir);
+    no_temporaries(&i.dir, &["fig6", "hc", "mf"]);
     // unknown signal and extension are errors naming the problem
     let e = fails(&[
         "plot",
