@@ -105,15 +105,7 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
     assert_eq!(sp["f_mesh_hz"].as_f64().unwrap(), 1680.0);
     assert_eq!(sp["f_pinion_hz"].as_f64().unwrap(), 40.0);
     let peaks = sp["peaks"].as_array().unwrap();
-    let top = peaks
-        .iter()
-        .max_by(|a, b| {
-            a["amplitude"]
-                .as_f64()
-                .unwrap()
-                .total_cmp(&b["amplitude"].as_f64().unwrap())
-        })
-        .unwrap();
+    let top = common::largest_peak(peaks);
     assert!(
         top["label"].as_str().unwrap().contains("*fm"),
         "largest peak {top}"

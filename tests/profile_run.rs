@@ -4,6 +4,8 @@
 //! angular acceleration alpha costs the pinion J_p alpha of its torque, so the mean mesh force
 //! is (T_p - J_p alpha) / r_bp (eq. 1a with the inertial term of the prescribed rotation).
 
+mod common;
+
 use std::sync::Arc;
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::{simulate, simulate_profile};
@@ -192,4 +194,45 @@ fn tdc_run_up_film_follows_the_speed_axis() {
     eprintln!("run-up film: {early:.3e} m at 1800 rpm, {late:.3e} m at 3000 rpm, ratio {ratio:.3}");
     assert!(ratio > 1.3 && ratio < 1.56, "{ratio}");
     assert!(r.dte.iter().all(|x| x.is_finite()));
+}
+
+/// `simulate --profile` then `spectrum --order` (CLI): through a run-up the mesh excitation
+/// stays at order Z_p = 42 and its harmonics in the angle domain; the run file holds the speed,
+/// torque and shaft angle it followed.
+#[test]
+fn cli_run_up_order_spectrum_has_the_mesh_orders() {
+    let dir = tempfile::tempdir().unwrap();
+    let prof = dir.path().join("up.csv");
+    std::fs::write(
+        &prof,
+        "t_s,speed_rpm,torque_n_m\n0,1200,500\n0.05,1200,500\n0.45,2400,500\n",
+    )
+    .unwrap();
+    let out = dir.path().join("up.h5");
+    common::run(&[
+        "simulate",
+        "--config",
+        common::TINY,
+        "--model",
+        "hertz",
+        "--profile",
+        prof.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let json = common::run(&["spectrum", out.to_str().unwrap(), "--order", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    assert_eq!(v["mesh_order"], 42);
+    let peaks = v["peaks"].as_array().unwrap();
+    let top = common::largest_peak(peaks);
+    let order = top["order"].as_f64().unwrap();
+    assert!(
+        (order - 42.0).abs() < 1e-9,
+        "largest peak at order {order}: {top}"
+    );
+    let f = tribogear::io::h5::H5Reader::open(&out).unwrap();
+    assert_eq!(f.units("speed").unwrap(), "rpm");
+    assert_eq!(f.units("shaft_angle").unwrap(), "rad");
+    let (sp, _) = f.dataset_f64("speed").unwrap();
+    assert!((sp[0] - 1200.0).abs() < 1e-6 && (sp[sp.len() - 1] - 2400.0).abs() < 1e-6);
 }

@@ -116,9 +116,125 @@ pub fn peaks(
         .collect()
 }
 
+/// Why an order spectrum cannot be formed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OrderError {
+    /// The shaft angle does not increase at sample `index`.
+    #[error("the shaft angle does not increase at sample {index} ({prev_rad} -> {next_rad} rad)")]
+    NotIncreasing {
+        /// Sample index.
+        index: usize,
+        /// Angle before (rad).
+        prev_rad: f64,
+        /// Angle at `index` (rad).
+        next_rad: f64,
+    },
+    /// Less than one revolution, or angle and signal of different lengths.
+    #[error("an order spectrum needs at least one whole revolution of matching angle and signal samples ({revolutions:.3} revolutions, {angles} angles, {samples} samples)")]
+    TooShort {
+        /// Revolutions in the record.
+        revolutions: f64,
+        /// Angle samples.
+        angles: usize,
+        /// Signal samples.
+        samples: usize,
+    },
+}
+
+/// Order spectrum (order tracking): `x`, sampled at the shaft angles `angle_rad` (strictly
+/// increasing, rad), resampled by linear interpolation at `samples_per_rev` equal steps of
+/// angle over the whole revolutions the record holds, then [`amplitude_spectrum`] with one
+/// revolution as the unit: the axis (`freq_hz`) is in orders (events per revolution), so a
+/// mesh harmonic stays at order k Z_p while the speed changes. Returns the spectrum and the
+/// revolutions used.
+pub fn order_spectrum(
+    angle_rad: &[f64],
+    x: &[f64],
+    samples_per_rev: usize,
+) -> Result<(Spectrum, usize), OrderError> {
+    let n = angle_rad.len();
+    let too_short = |revolutions: f64| OrderError::TooShort {
+        revolutions,
+        angles: n,
+        samples: x.len(),
+    };
+    if n < 2 || x.len() != n {
+        return Err(too_short(0.0));
+    }
+    for i in 1..n {
+        if angle_rad[i].partial_cmp(&angle_rad[i - 1]) != Some(std::cmp::Ordering::Greater) {
+            return Err(OrderError::NotIncreasing {
+                index: i,
+                prev_rad: angle_rad[i - 1],
+                next_rad: angle_rad[i],
+            });
+        }
+    }
+    let tau = std::f64::consts::TAU;
+    let span = (angle_rad[n - 1] - angle_rad[0]) / tau;
+    let revs = span.floor() as usize;
+    if revs == 0 || samples_per_rev < 2 {
+        return Err(too_short(span));
+    }
+    let m = revs * samples_per_rev;
+    let step = tau / samples_per_rev as f64;
+    let mut out = Vec::with_capacity(m);
+    let mut j = 0;
+    for k in 0..m {
+        let a = angle_rad[0] + k as f64 * step;
+        while j + 2 < n && angle_rad[j + 1] <= a {
+            j += 1;
+        }
+        let w = (a - angle_rad[j]) / (angle_rad[j + 1] - angle_rad[j]);
+        out.push(x[j] + w * (x[j + 1] - x[j]));
+    }
+    Ok((amplitude_spectrum(&out, samples_per_rev as f64), revs))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn order_tracking_recovers_mesh_orders_through_a_run_up() {
+        use std::f64::consts::TAU;
+        // a run-up 10 -> 50 rev/s over 1 s (theta = w0 t + alpha t^2 / 2), sampled at 200 kHz:
+        // order 42 (3 um), 84 (1 um) and the sideband 43 (0.5 um) are fixed in the angle
+        // domain, smeared over 420-2100 Hz in time
+        let (w0, alpha) = (10.0 * TAU, 40.0 * TAU);
+        let fs = 200_000.0;
+        let n = 200_000;
+        let th: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / fs;
+                w0 * t + 0.5 * alpha * t * t
+            })
+            .collect();
+        let x: Vec<f64> = th
+            .iter()
+            .map(|a| 3.0 * (42.0 * a).sin() + 1.0 * (84.0 * a).sin() + 0.5 * (43.0 * a).sin())
+            .collect();
+        let (s, revs) = order_spectrum(&th, &x, 1024).unwrap();
+        assert_eq!(revs, 29); // 30 revolutions less the last sample step
+        let at = |o: f64| {
+            let k = s.freq_hz.iter().position(|f| (f - o).abs() < 1e-9).unwrap();
+            s.amplitude[k]
+        };
+        // linear interpolation at >= 8 samples per period of order 84 (200 kHz / 50 rev/s /
+        // 84 = 48 samples per period at the top speed): amplitude error ~ (pi h)^2 / 6
+        assert!((at(42.0) - 3.0).abs() < 3e-3 * 3.0, "{}", at(42.0));
+        assert!((at(84.0) - 1.0).abs() < 3e-3, "{}", at(84.0));
+        assert!((at(43.0) - 0.5).abs() < 3e-3, "{}", at(43.0));
+        // the time-domain spectrum of the same samples has no line near 3 um
+        let t = amplitude_spectrum(&x, fs);
+        let top = t.amplitude.iter().cloned().fold(0.0, f64::max);
+        assert!(top < 1.0, "time spectrum peak {top}");
+        let bad = [th[0], th[0]];
+        assert!(matches!(
+            order_spectrum(&bad, &[0.0, 0.0], 64),
+            Err(OrderError::NotIncreasing { index: 1, .. })
+        ));
+    }
 
     #[test]
     fn tones_and_sidebands_are_recovered_exactly() {

@@ -26,6 +26,32 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Order spectrum (order tracking): resample to the shaft angle (the run's `shaft_angle`,
+    /// else the constant-speed rotation) so that mesh orders (42, 84, ...) and their
+    /// sidebands (42 +- 1) stay put while the speed changes (profile runs).
+    #[arg(long)]
+    order: bool,
+    /// Samples per revolution of the order resampling.
+    #[arg(long, value_name = "N", default_value_t = 4096, requires = "order")]
+    samples_per_rev: usize,
+}
+
+/// A labelled peak of an order spectrum.
+#[derive(Serialize)]
+struct OrderPeak {
+    order: f64,
+    amplitude: f64,
+    label: String,
+}
+
+#[derive(Serialize)]
+struct OrderReport {
+    file: String,
+    signal: String,
+    mesh_order: u32,
+    revolutions: usize,
+    resolution_orders: f64,
+    peaks: Vec<OrderPeak>,
 }
 
 #[derive(Serialize)]
@@ -59,6 +85,9 @@ pub fn run(a: Args) -> Result<()> {
     )?;
     let fp = rpm / 60.0;
     let z = cfg.gear.teeth_pinion;
+    if a.order {
+        return order(&a, &r, &x, fp, z);
+    }
     // whole revolutions only, so that the mesh harmonics and sidebands fall on bins
     let per_rev = (1.0 / (fp * dt)).round() as usize;
     let revs = x.len() / per_rev;
@@ -86,11 +115,7 @@ pub fn run(a: Args) -> Result<()> {
         natural_frequencies_hz: natural,
     };
     if let Some(p) = &a.out {
-        let mut csv = String::from("freq_hz,amplitude\n");
-        for (f, v) in s.freq_hz.iter().zip(&s.amplitude) {
-            csv.push_str(&format!("{f:.6},{v:.9e}\n"));
-        }
-        tribogear::io::write_atomic(p, csv.as_bytes())?;
+        write_csv(p, "freq_hz", &s)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -106,5 +131,72 @@ pub fn run(a: Args) -> Result<()> {
             );
         }
     }
+    Ok(())
+}
+
+/// `spectrum --order`: the order spectrum with mesh orders and sidebands labelled (order k Z_p
+/// is "k*fm", k Z_p + n is "k*fm+n*fp" with f_p one order).
+fn order(a: &Args, r: &H5Reader, x: &[f64], fp: f64, z: u32) -> Result<()> {
+    if a.samples_per_rev < 8 * z as usize {
+        bail!(
+            "--samples-per-rev {}: need at least {} (8 per mesh order period)",
+            a.samples_per_rev,
+            8 * z
+        );
+    }
+    let angle = match r.dataset_f64("shaft_angle") {
+        Ok((v, _)) => v,
+        Err(_) => {
+            // a constant-speed run: the nominal rotation that times the mesh
+            let (t, _) = r.dataset_f64("t")?;
+            let w = std::f64::consts::TAU * fp;
+            t.iter().map(|t| w * t).collect()
+        }
+    };
+    let (s, revs) = tribogear::analysis::spectrum::order_spectrum(&angle, x, a.samples_per_rev)
+        .with_context(|| format!("order spectrum of {}", a.file.display()))?;
+    let report = OrderReport {
+        file: a.file.display().to_string(),
+        signal: a.signal.clone(),
+        mesh_order: z,
+        revolutions: revs,
+        resolution_orders: 1.0 / revs as f64,
+        peaks: peaks(&s, 1.0, z, &[], a.peaks, 1e-3, 0.1)
+            .into_iter()
+            .map(|p| OrderPeak {
+                order: p.freq_hz,
+                amplitude: p.amplitude,
+                label: p.label,
+            })
+            .collect(),
+    };
+    if let Some(p) = &a.out {
+        write_csv(p, "order", &s)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!(
+            "order spectrum of {} in {}: {} revolutions, resolution {:.4} orders, mesh order {}",
+            report.signal, report.file, report.revolutions, report.resolution_orders, z
+        );
+        for p in &report.peaks {
+            println!("  {:>9.3}  {:>12.4e}  {}", p.order, p.amplitude, p.label);
+        }
+    }
+    Ok(())
+}
+
+/// The spectrum as CSV (`axis`, amplitude), written atomically.
+fn write_csv(
+    path: &std::path::Path,
+    axis: &str,
+    s: &tribogear::analysis::spectrum::Spectrum,
+) -> Result<()> {
+    let mut csv = format!("{axis},amplitude\n");
+    for (f, v) in s.freq_hz.iter().zip(&s.amplitude) {
+        csv.push_str(&format!("{f:.6},{v:.9e}\n"));
+    }
+    tribogear::io::write_atomic(path, csv.as_bytes())?;
     Ok(())
 }

@@ -64,7 +64,11 @@ pub struct Record {
     /// mesh force (1; both 0 while the teeth are apart).
     pub ldf: Vec<[f64; 2]>,
     /// Profile runs only (empty otherwise): the instantaneous pinion speed (rpm), pinion
-    /// torque (N m) and shaft angle theta_nom + theta_p (rad) per step.
+    /// torque (N m) and shaft angle (rad) per step. The shaft angle is the prescribed rotation
+    /// theta_nom that times the mesh (what a tachometer on the speed-controlled drive reads);
+    /// the vibration theta_p is its own dataset. (theta_p also carries the slow drift of the
+    /// free rigid-body mode under the friction losses, which the drive's controller would
+    /// take out; adding it would shift the mesh orders by that drift.)
     pub speed_rpm: Vec<f64>,
     pub torque_n_m: Vec<f64>,
     pub shaft_angle_rad: Vec<f64>,
@@ -232,7 +236,7 @@ pub fn run_profile<L: MeshLaw>(
         rec.speed_rpm
             .push(op.omega_rad_s * 60.0 / std::f64::consts::TAU);
         rec.torque_n_m.push(op.torque_n_m);
-        rec.shaft_angle_rad.push(op.angle_rad + state.q[0]);
+        rec.shaft_angle_rad.push(op.angle_rad);
         if i % 4096 == 0 {
             progress(i as u64, n as u64);
         }

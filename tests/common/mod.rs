@@ -22,3 +22,16 @@ pub fn run(args: &[&str]) -> Vec<u8> {
     );
     out.stdout
 }
+
+/// The peak with the largest `amplitude` of a `spectrum --json` peak list.
+pub fn largest_peak(peaks: &[serde_json::Value]) -> &serde_json::Value {
+    peaks
+        .iter()
+        .max_by(|a, b| {
+            a["amplitude"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["amplitude"].as_f64().unwrap())
+        })
+        .expect("at least one peak")
+}
