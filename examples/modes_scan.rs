@@ -22,11 +22,11 @@
 //! Table 1's J_g = 4.77e-4 is far from resonance but has no mesh mode below 13 kHz. Caveat:
 //! the z_g bearing mode (~5 % mesh energy, below the criterion) sits 5-10 % above f_m there.
 
-use tribogear::analysis::modes::{
-    linearisation, resonance_margins, Linearisation, RESONANCE_MIN_MESH_ENERGY,
-};
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::static_mesh_stiffness;
+use tribogear::dynamics::modes::{
+    linearisation, resonance_margins, Linearisation, RESONANCE_MIN_MESH_ENERGY,
+};
 use tribogear::maps::store::ContactMap;
 
 /// The paper's cluster band (section 4, figures 7b-8b).

@@ -9,10 +9,10 @@ pub mod report;
 pub mod sweep;
 
 use crate::analysis::indicators::Indicators;
-use crate::analysis::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::analysis::spectrum::{amplitude_spectrum, Spectrum};
 use crate::config::{Config, ContactModel, LimitLineShape, SeverityReference};
 use crate::dynamics::case::{simulate, static_mesh_stiffness, CaseError};
+use crate::dynamics::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::dynamics::run::Record;
 use crate::geometry::GearPair;
 use crate::maps::ContactMap;

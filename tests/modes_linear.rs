@@ -1,4 +1,4 @@
-//! `analysis::modes` against independent solutions of the same eigenproblem
+//! `dynamics::modes` against independent solutions of the same eigenproblem
 //! `K phi = omega^2 M phi`: a cyclic Jacobi rotation solver written here, eigenvalue counting
 //! by Sylvester's law of inertia (LDL^T of K - lambda M) with bisection, and closed forms.
 
@@ -7,9 +7,9 @@
 
 use std::f64::consts::PI;
 
-use tribogear::analysis::modes::{natural_modes, natural_modes_from_config, stiffness_matrix};
 use tribogear::config::Config;
 use tribogear::dynamics::laws::plant_from_config;
+use tribogear::dynamics::modes::{natural_modes, natural_modes_from_config, stiffness_matrix};
 use tribogear::dynamics::samples::TwoDof;
 use tribogear::dynamics::{Plant, NDOF};
 use tribogear::geometry::GearPair;

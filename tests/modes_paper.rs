@@ -10,9 +10,9 @@
 //! Run with `--nocapture` to print the tables. The assertions pin the qualitative facts the
 //! recommendation rests on; if stiffness or config changes move them, this test says so.
 
-use tribogear::analysis::modes::{natural_modes, Modes};
 use tribogear::config::Config;
 use tribogear::dynamics::laws::plant_from_config;
+use tribogear::dynamics::modes::{natural_modes, Modes};
 use tribogear::geometry::GearPair;
 use tribogear::stiffness::mesh::MeshStiffness;
 

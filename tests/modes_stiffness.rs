@@ -9,11 +9,11 @@
 
 mod common;
 use common::{run, TINY};
-use tribogear::analysis::modes::{
-    linearisation, mean_mesh_stiffness, natural_modes_from_config, RESONANCE_MIN_MESH_ENERGY,
-};
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::static_mesh_stiffness;
+use tribogear::dynamics::modes::{
+    linearisation, mean_mesh_stiffness, natural_modes_from_config, RESONANCE_MIN_MESH_ENERGY,
+};
 use tribogear::maps::store::ContactMap;
 use tribogear::maps::MapLookup;
 use tribogear::stiffness::mesh::MeshStiffness;

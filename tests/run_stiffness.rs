@@ -135,14 +135,14 @@ fn ddc_dynamic_mesh_stiffness_is_near_the_static_one_and_the_file_keeps_its_mode
     let stored = f
         .attr_f64_array("/", tribogear::io::output::MESH_MODES_ATTR)
         .unwrap();
-    let lin = tribogear::analysis::modes::linearisation(&cfg, &stat).unwrap();
+    let lin = tribogear::dynamics::modes::linearisation(&cfg, &stat).unwrap();
     let expect = lin
         .modes
-        .mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
+        .mesh_frequencies_hz(tribogear::dynamics::modes::LABEL_MIN_MESH_ENERGY);
     assert_eq!(stored, expect);
-    let at_hertz = tribogear::analysis::modes::natural_modes_from_config(&cfg)
+    let at_hertz = tribogear::dynamics::modes::natural_modes_from_config(&cfg)
         .unwrap()
-        .mesh_frequencies_hz(tribogear::analysis::modes::LABEL_MIN_MESH_ENERGY);
+        .mesh_frequencies_hz(tribogear::dynamics::modes::LABEL_MIN_MESH_ENERGY);
     let top = |v: &[f64]| v.iter().cloned().fold(0.0, f64::max);
     assert!(
         (top(&stored) - top(&at_hertz)).abs() / top(&at_hertz) > 0.01,

@@ -1,5 +1,6 @@
-//! Signal analysis: condition indicators (eqs. 3-4).
+//! Signal analysis: condition indicators (eqs. 3-4) and spectra. Pure functions of sampled
+//! signals: this layer imports nothing of the crate, so the dynamics may use it (the modes of
+//! the linearised model live with the model, in `dynamics::modes`).
 
 pub mod indicators;
-pub mod modes;
 pub mod spectrum;

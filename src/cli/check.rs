@@ -9,7 +9,9 @@ use serde::Serialize;
 use std::path::PathBuf;
 use tribogear::analysis::indicators::Indicators;
 use tribogear::config::ContactModel;
-use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, FilmModel, WindowRun};
+use tribogear::dynamics::coupled::{
+    check, check_profile, CheckDiff, CheckSettings, FilmModel, WindowRun,
+};
 use tribogear::io::output::{write_check_h5, Summary};
 
 #[derive(Debug, clap::Args)]
@@ -45,6 +47,14 @@ pub struct Args {
     /// the map's interpolation error alone).
     #[arg(long, value_enum, default_value = "transient")]
     film: FilmArg,
+    /// Operating profile (as `simulate --profile`): both windows run under it, starting where
+    /// the crack engages after --at; speed and torque vary within the window.
+    #[arg(long, value_name = "FILE", conflicts_with = "speed")]
+    profile: Option<PathBuf>,
+    /// With --profile: the window starts at the crack's first engagement (less
+    /// --lead-cycles) at or after this time (s).
+    #[arg(long, value_name = "S", default_value_t = 0.0, requires = "profile")]
+    at: f64,
     /// Write both windows as HDF5 (groups surrogate/ and coupled/).
     #[arg(long, value_name = "FILE.h5")]
     out: Option<PathBuf>,
@@ -97,7 +107,11 @@ impl Side {
 struct Report {
     model: String,
     crack: f64,
+    /// pinion speed at the window's start (rpm)
     speed_rpm: f64,
+    /// the profile file, if the window runs under one, and the window's start (s)
+    profile: Option<String>,
+    window_start_s: f64,
     cycles: f64,
     dt_s: f64,
     warmup_steps: usize,
@@ -151,7 +165,17 @@ pub fn run(a: Args) -> Result<()> {
             .collect();
         refuse_input_as_output("--out", p, &inputs)?;
     }
-    let (map, path) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
+    if !(a.at.is_finite() && a.at >= 0.0) {
+        anyhow::bail!("--at {}: must be a finite time >= 0 (s)", a.at);
+    }
+    let profile = a.profile.as_deref().map(super::load_profile).transpose()?;
+    // a profile leaving the map is refused before a map is built
+    let lookup_cfg = match &profile {
+        Some(p) => super::fit_profile(&cfg, p)?,
+        None => cfg.clone(),
+    };
+    let (map, path) =
+        load_or_build_map(a.config.config.as_deref(), &lookup_cfg, a.maps.as_deref())?;
     let settings = CheckSettings {
         cycles: a.cycles,
         lead_cycles: a.lead_cycles,
@@ -174,10 +198,14 @@ pub fn run(a: Args) -> Result<()> {
         )
         .expect("template"),
     );
-    let out = check(&cfg, &map, &settings, |done, total| {
+    let progress = |done, total| {
         pb.set_length(total);
         pb.set_position(done);
-    })
+    };
+    let out = match &profile {
+        None => check(&cfg, &map, &settings, progress),
+        Some(p) => check_profile(&cfg, &map, &settings, p.clone(), a.at, progress),
+    }
     .with_context(|| format!("check mode over the map {}", path.display()))?;
     pb.finish_and_clear();
     if let Some(p) = &a.out {
@@ -188,7 +216,16 @@ pub fn run(a: Args) -> Result<()> {
     let report = Report {
         model: cfg.simulation.model.to_string(),
         crack: cfg.crack.severity,
-        speed_rpm: cfg.operating.pinion_speed_rpm,
+        speed_rpm: out
+            .surrogate
+            .record
+            .speed_rpm
+            .first()
+            .copied()
+            .unwrap_or(cfg.operating.pinion_speed_rpm),
+        profile: a.profile.as_ref().map(|p| p.display().to_string()),
+        window_start_s: out.surrogate.record.t.first().copied().unwrap_or(0.0)
+            - out.settings.dt_s(),
         cycles: a.cycles,
         dt_s: out.settings.dt_s(),
         warmup_steps: out.warmup_steps,

@@ -124,6 +124,15 @@ pub fn load_or_build_map(
         if maps.is_some() {
             bail!("map file {} does not exist", path.display());
         }
+        // a speed the map to be built would not hold: refuse now, not after the build
+        let rpm = cfg.operating.pinion_speed_rpm;
+        let speeds = &cfg.maps.speeds_rpm;
+        if !speeds.iter().any(|&v| v <= rpm) || !speeds.iter().any(|&v| v >= rpm) {
+            bail!(
+                "operating.pinion_speed_rpm = {rpm} rpm lies outside maps.speeds_rpm = {speeds:?} of the map {} that would be built for it (speed never clamps): add the speed to maps.speeds_rpm or run at a tabulated speed",
+                path.display()
+            );
+        }
         eprintln!(
             "default map {} is missing: building it (once)",
             path.display()

@@ -215,6 +215,48 @@ impl std::fmt::Display for Interrupted {
 impl std::error::Error for Interrupted {}
 
 /// Load the configuration file, or the built-in paper case when none is given.
+/// Read an operating profile: CSV (`.csv`: `t_s,speed_rpm,torque_n_m`) or TOML (`[[point]]`).
+pub fn load_profile(path: &Path) -> Result<std::sync::Arc<tribogear::dynamics::profile::Profile>> {
+    use tribogear::dynamics::profile::Profile;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading the profile {}", path.display()))?;
+    let name = path.display().to_string();
+    let profile = if path.extension().is_some_and(|e| e == "csv") {
+        Profile::from_csv_str(&text, &name)?
+    } else {
+        Profile::from_toml_str(&text, &name)?
+    };
+    Ok(std::sync::Arc::new(profile))
+}
+
+/// Refuse a profile that leaves the config's map (its speed axis, its largest load) before
+/// any map is built or run; with `maps.clamp` a torque above the map is a warning on stderr.
+/// Returns the config to look the map up with: at the profile's first speed (the map's
+/// physics do not depend on the operating speed, so it is the same map).
+pub fn fit_profile(
+    cfg: &Config,
+    profile: &tribogear::dynamics::profile::Profile,
+) -> Result<Config> {
+    let pair = tribogear::geometry::GearPair::from_config(cfg)?;
+    let speeds = &cfg.maps.speeds_rpm;
+    let range = speeds
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    for w in profile.fit_map(
+        range,
+        cfg.maps.load_max_n,
+        pair.pinion.base_m,
+        cfg.maps.clamp,
+    )? {
+        eprintln!("warning: {w}");
+    }
+    let mut at_start = cfg.clone();
+    at_start.operating.pinion_speed_rpm = profile.points()[0].speed_rpm;
+    Ok(at_start)
+}
+
 pub fn load_config(path: Option<&Path>) -> Result<Config> {
     match path {
         None => Ok(Config::paper()),

@@ -5,9 +5,9 @@
 use super::maps::load_or_build_map;
 use super::{load_config, ConfigArg};
 use anyhow::Result;
-use tribogear::analysis::modes::linearisation;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::case::static_mesh_stiffness;
+use tribogear::dynamics::modes::linearisation;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

@@ -97,21 +97,7 @@ pub fn run(a: Args) -> Result<()> {
             positive("--duration", d)? * cfg.operating.pinion_speed_rpm / 60.0;
     }
     cfg.validate().context("command-line options")?;
-    let profile = a
-        .profile
-        .as_deref()
-        .map(|p| -> Result<_> {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("reading the profile {}", p.display()))?;
-            let name = p.display().to_string();
-            let prof = if p.extension().is_some_and(|e| e == "csv") {
-                tribogear::dynamics::profile::Profile::from_csv_str(&text, &name)?
-            } else {
-                tribogear::dynamics::profile::Profile::from_toml_str(&text, &name)?
-            };
-            Ok(std::sync::Arc::new(prof))
-        })
-        .transpose()?;
+    let profile = a.profile.as_deref().map(super::load_profile).transpose()?;
     match &profile {
         Some(p) => check_memory_budget(
             tribogear::dynamics::case::profile_settings(&cfg, p).recorded_steps() as f64,
@@ -141,9 +127,14 @@ pub fn run(a: Args) -> Result<()> {
     let map = if model == ContactModel::Hertz {
         None
     } else {
+        // a profile leaving the map is refused before a map is built
+        let lookup_cfg = match &profile {
+            Some(p) => super::fit_profile(&cfg, p)?,
+            None => cfg.clone(),
+        };
         Some(load_or_build_map(
             a.config.config.as_deref(),
-            &cfg,
+            &lookup_cfg,
             a.maps.as_deref(),
         )?)
     };

@@ -6,10 +6,11 @@ use super::laws::{
     mesh_damping_n_s_per_m, plant_from_config, HertzLaw, LightLoad, MapLaw, StiffnessTable,
     SurrogateFilm,
 };
-use super::mesh::{ContactError, GearMesh, PairAt, PairLaw};
+pub use super::linearise::{static_sharing, SharingError};
+use super::mesh::{GearMesh, PairLaw};
 use super::model::{MeshLaw, Plant};
 use super::profile::Profile;
-use super::run::{run, run_profile, static_start, Record, RunSettings};
+use super::run::{profile_start, run, run_profile, static_start, Record, RunSettings};
 use crate::config::{Config, ContactModel};
 use crate::geometry::{rpm_to_rad_s, GearPair};
 use crate::maps::{ContactMap, MapLookup};
@@ -50,7 +51,7 @@ pub enum CaseError {
     #[error(transparent)]
     Dynamics(#[from] super::newmark::DynamicsError),
     /// The model needs a map and none was given.
-    #[error("contact model {0:?} needs a contact map")]
+    #[error("contact model {0} needs a contact map")]
     NeedsMap(ContactModel),
     /// Static load sharing failed.
     #[error("static load sharing failed: {0}")]
@@ -68,82 +69,6 @@ pub enum CaseError {
         /// Backlash (m).
         backlash_m: f64,
     },
-}
-
-/// Why static load sharing found no deflection.
-#[derive(Debug, thiserror::Error)]
-pub enum SharingError {
-    /// A pair law failed.
-    #[error(transparent)]
-    Contact(#[from] ContactError),
-    /// Up to 1 cm of mesh deflection the pairs carry less than the load.
-    #[error("no mesh deflection up to {max_m:e} m carries {force_n} N (the pairs carry {carried_n:e} N there)")]
-    NoDeflection {
-        /// Load asked for (N).
-        force_n: f64,
-        /// Largest deflection tried (m).
-        max_m: f64,
-        /// Load carried at that deflection (N).
-        carried_n: f64,
-    },
-    /// A map lookup for the traditional model's table failed.
-    #[error("traditional table: {0}")]
-    Map(#[from] crate::maps::MapError),
-}
-
-/// Static load sharing of `law` at pinion angle `theta`: the mesh deflection at which the pairs
-/// in contact carry `force_n` together (eqs. 12-13), and the pair forces.
-pub fn static_sharing<P: PairLaw>(
-    pair: &GearPair,
-    law: &P,
-    cracked_tooth: Option<u32>,
-    theta: f64,
-    force_n: f64,
-) -> Result<[(f64, f64); 2], SharingError> {
-    let pairs = pair.pairs_in_contact(theta);
-    let total = |d: f64| -> Result<([(f64, f64); 2], f64), ContactError> {
-        let mut out = [(0.0, 0.0); 2];
-        let mut sum = 0.0;
-        for (o, p) in out.iter_mut().zip(pairs.iter()) {
-            if let Some(p) = p {
-                let at = PairAt {
-                    tooth: p.pinion_tooth,
-                    s_m: p.s_m,
-                    cracked: cracked_tooth == Some(p.pinion_tooth),
-                };
-                *o = law.force(at, d)?;
-                sum += o.0;
-            }
-        }
-        Ok((out, sum))
-    };
-    let (mut lo, mut hi) = (0.0, 1e-6);
-    loop {
-        let carried_n = total(hi)?.1;
-        if carried_n >= force_n {
-            break;
-        }
-        if hi > 1e-2 {
-            return Err(SharingError::NoDeflection {
-                force_n,
-                max_m: hi,
-                carried_n,
-            });
-        }
-        hi *= 2.0;
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if total(mid)?.1 < force_n {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo < 1e-15 {
-            break;
-        }
-    }
-    Ok(total(0.5 * (lo + hi))?.0)
 }
 
 /// The traditional model's pair stiffness: the dry contact stiffness at the quasi-static tooth
@@ -176,33 +101,73 @@ fn traditional_table(
     Ok(table.with_values(healthy, cracked))
 }
 
+/// The pair law of a contact model, one of two types: a linear tabulated stiffness (hertz,
+/// traditional) or the map law (tdc, ddc).
+enum ModelLaw {
+    Table(HertzLaw),
+    Map(Box<MapLaw>),
+}
+
+/// The pair law `cfg.simulation.model` runs with on the structure of `cs` (built from `cfg`):
+/// the constant Hertz contact, the traditional table (dry contact stiffness fixed at the
+/// quasi-static tooth force T_p / r_bp), or the map law. `map` is needed except for `hertz`.
+fn model_law(
+    cfg: &Config,
+    cs: &CaseSetup,
+    map: Option<&ContactMap>,
+) -> Result<ModelLaw, CaseError> {
+    let model = cfg.simulation.model;
+    let mu = cfg.dynamics.dry_friction_coefficient;
+    let map = || map.ok_or(CaseError::NeedsMap(model));
+    Ok(match model {
+        ContactModel::Hertz => ModelLaw::Table(HertzLaw {
+            table: cs.table.clone(),
+            hertz_n_per_m: cs.structure.hertz_n_per_m,
+            mu,
+        }),
+        ContactModel::Traditional => {
+            let dry = map_law(cfg, map()?, cs.table.clone(), false)?;
+            let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
+            ModelLaw::Table(HertzLaw {
+                table: traditional_table(&cs.pair, &cs.table, &dry, f_static)?,
+                hertz_n_per_m: f64::INFINITY,
+                mu,
+            })
+        }
+        ContactModel::Ddc | ContactModel::Tdc => ModelLaw::Map(Box::new(map_law(
+            cfg,
+            map()?,
+            cs.table.clone(),
+            model == ContactModel::Tdc,
+        )?)),
+    })
+}
+
+/// The time loop of case `cs` (built from `cfg`) with pair law `law`: from the static start
+/// (under the profile's first torque if there is one), the whole run recorded as its settings
+/// say; the record and the loop's wall time (s).
 fn integrate<P: PairLaw>(
-    plant: &Plant,
-    mut mesh: GearMesh<P>,
-    settings: &RunSettings,
+    cfg: &Config,
+    cs: &CaseSetup,
     profile: Option<&Arc<Profile>>,
-    k_mean: f64,
-    backlash: f64,
+    law: P,
     progress: impl FnMut(u64, u64),
 ) -> Result<(Record, f64), CaseError>
 where
     GearMesh<P>: MeshLaw,
 {
+    let (plant, k_mean, backlash) = (&cs.plant, cs.k_mean_n_per_m, cfg.gear.backlash_m);
+    let mut mesh = cs.mesh(cfg, law);
     let t0 = std::time::Instant::now();
     let rec = match profile {
         None => {
             let start = static_start(plant, k_mean, backlash);
-            run(plant, &mut mesh, settings, start, progress)?
+            run(plant, &mut mesh, &cs.settings, start, progress)?
         }
         Some(p) => {
-            // the static start under the profile's first torque
-            let mut at0 = plant.clone();
-            let tp = p.points()[0].torque_n_m;
-            at0.f_ext[0] = tp;
-            at0.f_ext[1] = tp * plant.a[1] / plant.a[0];
-            let start = static_start(&at0, k_mean, backlash);
+            let start = profile_start(plant, p, k_mean, backlash);
             mesh.follow(p.clone());
-            run_profile(plant, &mut mesh, p, settings.dt_s(), start, progress)?
+            run_profile(plant, &mut mesh, p, cs.settings.dt_s(), start, progress)?
         }
     };
     Ok((rec, t0.elapsed().as_secs_f64()))
@@ -367,59 +332,17 @@ fn simulate_with(
         cs.settings = profile_settings(cfg, p);
     }
     let profile = profile.as_ref();
-    let (plant, settings, k_mean) = (&cs.plant, &cs.settings, cs.k_mean_n_per_m);
-    let b = cfg.gear.backlash_m;
-    let mu_dry = cfg.dynamics.dry_friction_coefficient;
     // two pair-law types: a linear tabulated stiffness (hertz, traditional) and the map law
     // (tdc, ddc); each runs the same monomorphised time loop
-    let (record, wall_s) = match model {
-        ContactModel::Hertz | ContactModel::Traditional => {
-            let law = if model == ContactModel::Hertz {
-                HertzLaw {
-                    table: cs.table.clone(),
-                    hertz_n_per_m: cs.structure.hertz_n_per_m,
-                    mu: mu_dry,
-                }
-            } else {
-                let map = map.ok_or(CaseError::NeedsMap(model))?;
-                let dry = map_law(cfg, map, cs.table.clone(), false)?;
-                let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
-                HertzLaw {
-                    table: traditional_table(&cs.pair, &cs.table, &dry, f_static)
-                        .map_err(CaseError::StaticSharing)?,
-                    hertz_n_per_m: f64::INFINITY,
-                    mu: mu_dry,
-                }
-            };
-            integrate(
-                plant,
-                cs.mesh(cfg, law),
-                settings,
-                profile,
-                k_mean,
-                b,
-                progress,
-            )?
-        }
-        ContactModel::Ddc | ContactModel::Tdc => {
-            let map = map.ok_or(CaseError::NeedsMap(model))?;
-            let law = map_law(cfg, map, cs.table.clone(), model == ContactModel::Tdc)?;
-            integrate(
-                plant,
-                cs.mesh(cfg, law),
-                settings,
-                profile,
-                k_mean,
-                b,
-                progress,
-            )?
-        }
+    let (record, wall_s) = match model_law(cfg, &cs, map)? {
+        ModelLaw::Table(law) => integrate(cfg, &cs, profile, law, progress)?,
+        ModelLaw::Map(law) => integrate(cfg, &cs, profile, *law, progress)?,
     };
     let k_model_mean_n_per_m = static_mesh_stiffness(cfg, model, map)?.mean_n_per_m;
     Ok(Simulation {
         record,
         settings: cs.settings,
-        k_mean_n_per_m: k_mean,
+        k_mean_n_per_m: cs.k_mean_n_per_m,
         k_model_mean_n_per_m,
         plant: cs.plant,
         wall_s,
@@ -443,31 +366,10 @@ pub fn static_mesh_stiffness(
     let cs = CaseSetup::new(&healthy)?;
     let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
     let samples = cfg.stiffness.samples_per_mesh;
-    let map = || map.ok_or(CaseError::NeedsMap(model));
-    let mu = cfg.dynamics.dry_friction_coefficient;
-    match model {
-        ContactModel::Hertz => {
-            let law = HertzLaw {
-                table: cs.table.clone(),
-                hertz_n_per_m: cs.structure.hertz_n_per_m,
-                mu,
-            };
-            mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)
-        }
-        ContactModel::Traditional => {
-            let dry = map_law(&healthy, map()?, cs.table.clone(), false)?;
-            let table = traditional_table(&cs.pair, &cs.table, &dry, f_static)
-                .map_err(CaseError::StaticSharing)?;
-            let law = HertzLaw {
-                table,
-                hertz_n_per_m: f64::INFINITY,
-                mu,
-            };
-            mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)
-        }
-        ContactModel::Ddc | ContactModel::Tdc => {
-            let law = map_law(&healthy, map()?, cs.table, model == ContactModel::Tdc)?;
-            mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)
-        }
+    // the law of `model` (the case set-up above is the config's)
+    healthy.simulation.model = model;
+    match model_law(&healthy, &cs, map)? {
+        ModelLaw::Table(law) => Ok(mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)?),
+        ModelLaw::Map(law) => Ok(mesh_stiffness_at_load(&cs.pair, &*law, f_static, samples)?),
     }
 }

@@ -7,12 +7,89 @@
 //! (eqs. 12-13). Under the quasi-static tooth force T_p / r_bp the pairs in contact deflect by
 //! the same delta with F_1 + F_2 = T_p / r_bp; their slopes dF_j/d delta at that deflection
 //! are the pair stiffnesses about which the equations of motion (eqs. 1a-1f) linearise, and
-//! their sum is eq. 11's k_m. [`mesh_stiffness_at_load`] samples that over one mesh period;
+//! their sum is eq. 11's k_m. [`static_sharing`] finds that deflection,
+//! [`mesh_stiffness_at_load`] samples k_m over one mesh period, and
 //! `dynamics::case::static_mesh_stiffness` builds the pair law of a contact model for it.
 
-use super::case::{static_sharing, CaseError};
 use super::mesh::PairLaw;
+use super::model::{ContactError, PairAt};
 use crate::geometry::GearPair;
+
+/// Why static load sharing found no deflection.
+#[derive(Debug, thiserror::Error)]
+pub enum SharingError {
+    /// A pair law failed.
+    #[error(transparent)]
+    Contact(#[from] ContactError),
+    /// Up to 1 cm of mesh deflection the pairs carry less than the load.
+    #[error("no mesh deflection up to {max_m:e} m carries {force_n} N (the pairs carry {carried_n:e} N there)")]
+    NoDeflection {
+        /// Load asked for (N).
+        force_n: f64,
+        /// Largest deflection tried (m).
+        max_m: f64,
+        /// Load carried at that deflection (N).
+        carried_n: f64,
+    },
+    /// A map lookup for the traditional model's table failed.
+    #[error("traditional table: {0}")]
+    Map(#[from] crate::maps::MapError),
+}
+
+/// Static load sharing of `law` at pinion angle `theta`: the mesh deflection at which the pairs
+/// in contact carry `force_n` together (eqs. 12-13), and the pair forces.
+pub fn static_sharing<P: PairLaw>(
+    pair: &GearPair,
+    law: &P,
+    cracked_tooth: Option<u32>,
+    theta: f64,
+    force_n: f64,
+) -> Result<[(f64, f64); 2], SharingError> {
+    let pairs = pair.pairs_in_contact(theta);
+    let total = |d: f64| -> Result<([(f64, f64); 2], f64), ContactError> {
+        let mut out = [(0.0, 0.0); 2];
+        let mut sum = 0.0;
+        for (o, p) in out.iter_mut().zip(pairs.iter()) {
+            if let Some(p) = p {
+                let at = PairAt {
+                    tooth: p.pinion_tooth,
+                    s_m: p.s_m,
+                    cracked: cracked_tooth == Some(p.pinion_tooth),
+                };
+                *o = law.force(at, d)?;
+                sum += o.0;
+            }
+        }
+        Ok((out, sum))
+    };
+    let (mut lo, mut hi) = (0.0, 1e-6);
+    loop {
+        let carried_n = total(hi)?.1;
+        if carried_n >= force_n {
+            break;
+        }
+        if hi > 1e-2 {
+            return Err(SharingError::NoDeflection {
+                force_n,
+                max_m: hi,
+                carried_n,
+            });
+        }
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if total(mid)?.1 < force_n {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-15 {
+            break;
+        }
+    }
+    Ok(total(0.5 * (lo + hi))?.0)
+}
 
 /// Total mesh stiffness at the static load over one mesh period (healthy pair: every mesh
 /// period is alike), with the static load sharing behind it.
@@ -46,7 +123,7 @@ pub fn mesh_stiffness_at_load<P: PairLaw>(
     law: &P,
     force_n: f64,
     samples_per_mesh: usize,
-) -> Result<StaticMeshStiffness, CaseError> {
+) -> Result<StaticMeshStiffness, SharingError> {
     let n = samples_per_mesh.max(1);
     let period = pair.mesh_angle_rad();
     let mut out = StaticMeshStiffness {
@@ -61,8 +138,7 @@ pub fn mesh_stiffness_at_load<P: PairLaw>(
     };
     for i in 0..n {
         let theta = period * (i as f64 + 0.5) / n as f64;
-        let shares =
-            static_sharing(pair, law, None, theta, force_n).map_err(CaseError::StaticSharing)?;
+        let shares = static_sharing(pair, law, None, theta, force_n)?;
         let count = pair.pairs_in_contact(theta).iter().flatten().count();
         out.theta_rad.push(theta);
         out.pairs_in_contact.push(count as u8);

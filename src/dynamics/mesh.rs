@@ -4,54 +4,9 @@
 //! law, friction coefficient and film) is a [`PairLaw`], so the traditional, DDC and TDC
 //! models share every line here and differ only in the pair law.
 
+pub use super::model::{ContactError, PairAt};
 use super::model::{MeshEvaluation, MeshLaw};
 use crate::geometry::GearPair;
-
-/// One tooth pair in mesh, as the mesh hands it to its [`PairLaw`]: which pinion tooth, where
-/// along the path, cracked or not. Laws that keep per-pair state (the coupled check) find it
-/// by `tooth`, not by comparing positions.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PairAt {
-    /// Pinion tooth index.
-    pub tooth: u32,
-    /// Mesh position s (m).
-    pub s_m: f64,
-    /// Whether this is the cracked tooth.
-    pub cracked: bool,
-}
-
-/// Why a pair law gave no answer.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-pub enum ContactError {
-    /// The tooth load left the map and the map does not clamp.
-    #[error("tooth load {force_n:e} N at s = {s_m:e} m above the map's {max_n:e} N (maps.clamp = false)")]
-    AboveMap {
-        /// Load reached (N).
-        force_n: f64,
-        /// Position (m).
-        s_m: f64,
-        /// Largest tabulated load (N).
-        max_n: f64,
-    },
-    /// A speed-dependent law was asked for a speed it does not hold.
-    #[error("pinion speed {speed_rpm} rpm outside the map's speeds [{min_rpm}, {max_rpm}] rpm")]
-    SpeedOutsideMap {
-        /// Speed asked for (rpm).
-        speed_rpm: f64,
-        /// Smallest map speed (rpm).
-        min_rpm: f64,
-        /// Largest map speed (rpm).
-        max_rpm: f64,
-    },
-    /// A law with per-pair state was asked about a pair it holds no state for.
-    #[error("no contact law set for pinion tooth {tooth} at s = {s_m:e} m")]
-    NoLaw {
-        /// Pinion tooth.
-        tooth: u32,
-        /// Position (m).
-        s_m: f64,
-    },
-}
 
 /// Force-deflection law, friction and film of one tooth pair.
 ///

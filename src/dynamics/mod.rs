@@ -7,12 +7,13 @@ pub mod laws;
 pub mod linearise;
 pub mod mesh;
 pub mod model;
+pub mod modes;
 pub mod newmark;
 pub mod profile;
 pub mod run;
 pub mod samples;
 
 pub use linearise::{mesh_stiffness_at_load, StaticMeshStiffness};
-pub use mesh::{ContactError, FilmArm, GearMesh, PairAt, PairLaw, Surface};
-pub use model::{MeshEvaluation, MeshLaw, Plant, NDOF};
+pub use mesh::{FilmArm, GearMesh, PairLaw, Surface};
+pub use model::{ContactError, MeshEvaluation, MeshLaw, PairAt, Plant, NDOF};
 pub use newmark::{DynamicsError, Newmark, State, StepOutput};

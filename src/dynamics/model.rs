@@ -76,18 +76,60 @@ impl MeshEvaluation {
     };
 }
 
+/// One tooth pair in mesh, as the mesh hands it to its [`PairLaw`]: which pinion tooth, where
+/// along the path, cracked or not. Laws that keep per-pair state (the coupled check) find it
+/// by `tooth`, not by comparing positions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairAt {
+    /// Pinion tooth index.
+    pub tooth: u32,
+    /// Mesh position s (m).
+    pub s_m: f64,
+    /// Whether this is the cracked tooth.
+    pub cracked: bool,
+}
+
+/// Why a pair law gave no answer.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ContactError {
+    /// The tooth load left the map and the map does not clamp.
+    #[error("tooth load {force_n:e} N at s = {s_m:e} m above the map's {max_n:e} N (maps.clamp = false)")]
+    AboveMap {
+        /// Load reached (N).
+        force_n: f64,
+        /// Position (m).
+        s_m: f64,
+        /// Largest tabulated load (N).
+        max_n: f64,
+    },
+    /// A speed-dependent law was asked for a speed it does not hold.
+    #[error("pinion speed {speed_rpm} rpm outside the map's speeds [{min_rpm}, {max_rpm}] rpm")]
+    SpeedOutsideMap {
+        /// Speed asked for (rpm).
+        speed_rpm: f64,
+        /// Smallest map speed (rpm).
+        min_rpm: f64,
+        /// Largest map speed (rpm).
+        max_rpm: f64,
+    },
+    /// A law with per-pair state was asked about a pair it holds no state for.
+    #[error("no contact law set for pinion tooth {tooth} at s = {s_m:e} m")]
+    NoLaw {
+        /// Pinion tooth.
+        tooth: u32,
+        /// Position (m).
+        s_m: f64,
+    },
+}
+
 /// The mesh as the integrator sees it.
 pub trait MeshLaw {
     /// Prepare for time `t_s` (contact positions, per-pair constants). Called once per step.
-    fn prepare(&mut self, t_s: f64) -> Result<(), super::mesh::ContactError>;
+    fn prepare(&mut self, t_s: f64) -> Result<(), ContactError>;
     /// Friction arms (rho_p, rho_g) of the two slots (m), zeros for an empty slot.
     fn arms(&self) -> [(f64, f64); 2];
     /// Forces at deflection `eps_m` and its rate `eps_dot_m_s`.
-    fn evaluate(
-        &mut self,
-        eps_m: f64,
-        eps_dot_m_s: f64,
-    ) -> Result<MeshEvaluation, super::mesh::ContactError>;
+    fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, ContactError>;
     /// Move the latest evaluation `ev` by (`d_eps`, `d_epsdot`) along its tangent, without
     /// evaluating again: the integrator's last Newton update when the linearisation error
     /// is below its tolerance. `accept` gets estimates of the Taylor remainders (N) of the

@@ -48,7 +48,7 @@ pub enum DynamicsError {
         /// Time (s).
         time_s: f64,
         /// What the contact law said.
-        cause: super::mesh::ContactError,
+        cause: super::model::ContactError,
     },
 }
 

@@ -71,9 +71,12 @@ pub enum ProfileError {
     },
 }
 
-/// A validated piecewise-linear profile starting at t = 0.
-#[derive(Debug, Clone, PartialEq)]
+/// A validated piecewise-linear profile starting at t = 0. Two profiles are equal when their
+/// points are (wherever they were read from).
+#[derive(Debug, Clone)]
 pub struct Profile {
+    /// Where the profile came from (file name), for errors.
+    source_name: String,
     points: Vec<ProfilePoint>,
     /// Pinion angle of the rigid rotation at each point (rad): exact integral of the speed.
     angle_rad: Vec<f64>,
@@ -93,6 +96,12 @@ pub struct Operating {
 }
 
 const RPM: f64 = std::f64::consts::TAU / 60.0;
+
+impl PartialEq for Profile {
+    fn eq(&self, other: &Self) -> bool {
+        self.points == other.points
+    }
+}
 
 impl Profile {
     /// Validate `points` (times strictly increasing from 0, speeds in (0, 1e5] rpm, torques in
@@ -154,7 +163,11 @@ impl Profile {
             // the speed is linear over the segment: the trapezoid is exact
             angle_rad.push(last + 0.5 * (w[0].speed_rpm + w[1].speed_rpm) * RPM * dt);
         }
-        Ok(Self { points, angle_rad })
+        Ok(Self {
+            source_name: source_name.to_string(),
+            points,
+            angle_rad,
+        })
     }
 
     /// A profile holding `speed_rpm` and `torque_n_m` for `duration_s`.
@@ -238,20 +251,72 @@ impl Profile {
 
     /// (smallest, largest) pinion speed (rpm).
     pub fn speed_range_rpm(&self) -> (f64, f64) {
-        self.points
-            .iter()
-            .fold((f64::INFINITY, 0.0), |(lo, hi), p| {
-                (lo.min(p.speed_rpm), hi.max(p.speed_rpm))
-            })
+        self.range_of(|p| p.speed_rpm)
     }
 
     /// (smallest, largest) pinion torque (N m).
     pub fn torque_range_n_m(&self) -> (f64, f64) {
+        self.range_of(|p| p.torque_n_m)
+    }
+
+    /// (smallest, largest) of `f` over the points (the extremes of a piecewise-linear
+    /// profile lie at its points).
+    fn range_of(&self, f: fn(&ProfilePoint) -> f64) -> (f64, f64) {
         self.points
             .iter()
-            .fold((f64::INFINITY, 0.0), |(lo, hi), p| {
-                (lo.min(p.torque_n_m), hi.max(p.torque_n_m))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(f(p)), hi.max(f(p)))
             })
+    }
+
+    /// Whether the profile stays inside a map: every speed inside the map's speed axis
+    /// `speeds_rpm` (min, max) (speed never clamps: a run may not leave the tabulated
+    /// speeds), and every mean tooth force T_p / r_bp (`base_radius_m` = r_bp) at most the
+    /// map's largest load `load_max_n`. A torque above it is refused, or with `clamp`
+    /// (`maps.clamp`) returned as a warning: the run then clamps the loads to the map's edge.
+    /// The error or warning names the time, the quantity and the range.
+    pub fn fit_map(
+        &self,
+        speeds_rpm: (f64, f64),
+        load_max_n: f64,
+        base_radius_m: f64,
+        clamp: bool,
+    ) -> Result<Vec<String>, ProfileError> {
+        let mut warnings = Vec::new();
+        for p in &self.points {
+            if !(speeds_rpm.0..=speeds_rpm.1).contains(&p.speed_rpm) {
+                return Err(ProfileError::OutOfRange {
+                    source_name: self.source_name.clone(),
+                    t_s: p.t_s,
+                    quantity: "pinion speed (rpm)",
+                    value: p.speed_rpm,
+                    range: format!(
+                        "the map's speeds [{}, {}] rpm (maps.speeds_rpm; speed never clamps)",
+                        speeds_rpm.0, speeds_rpm.1
+                    ),
+                });
+            }
+            let force_n = p.torque_n_m / base_radius_m;
+            if force_n > load_max_n {
+                let max_torque = load_max_n * base_radius_m;
+                if !clamp {
+                    return Err(ProfileError::OutOfRange {
+                        source_name: self.source_name.clone(),
+                        t_s: p.t_s,
+                        quantity: "pinion torque (N m)",
+                        value: p.torque_n_m,
+                        range: format!(
+                            "(0, {max_torque:.6}] N m: its tooth force {force_n:.6e} N is above the map's largest load {load_max_n:.6e} N (maps.load_max_n; set maps.clamp = true to clamp)"
+                        ),
+                    });
+                }
+                warnings.push(format!(
+                    "{}: at t = {} s, pinion torque (N m) = {} puts its tooth force {force_n:.6e} N above the map's largest load {load_max_n:.6e} N (torque {max_torque:.6} N m): loads are clamped to the map's edge there (maps.clamp = true)",
+                    self.source_name, p.t_s, p.torque_n_m
+                ));
+            }
+        }
+        Ok(warnings)
     }
 
     /// The operating state at `t_s` (held at the last point beyond the end, rotating on at the

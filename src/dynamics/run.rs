@@ -4,6 +4,7 @@
 
 use super::model::{MeshLaw, Plant, NDOF};
 use super::newmark::{DynamicsError, Newmark, State, StepOutput};
+use super::profile::{Operating, Profile};
 
 /// Time-integration settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,6 +146,20 @@ pub fn static_start(plant: &Plant, k_mean_n_per_m: f64, backlash_m: f64) -> Stat
     }
 }
 
+/// [`static_start`] under `profile`'s first torque: the state a profile run starts from.
+pub fn profile_start(
+    plant: &Plant,
+    profile: &Profile,
+    k_mean_n_per_m: f64,
+    backlash_m: f64,
+) -> State {
+    let mut at0 = plant.clone();
+    let tp = profile.points()[0].torque_n_m;
+    at0.f_ext[0] = tp;
+    at0.f_ext[1] = tp * plant.a[1] / plant.a[0];
+    static_start(&at0, k_mean_n_per_m, backlash_m)
+}
+
 /// Advance `state` by `n` steps of `nm`, appending each step to `record` when given; returns
 /// the Newton iterations taken. `on_step(i)` is called after step i (0-based). The one step
 /// loop of every run: [`run`], the check mode's windows.
@@ -197,31 +212,80 @@ pub fn run<L: MeshLaw>(
     Ok(rec)
 }
 
+/// The drive of a profile run (`dynamics::profile`): at each new time level it sets the
+/// external torques of eqs. 1a-1b from the profile, T_p - J_p alpha on the pinion and the
+/// balancing load torque on the gear (the ratio r_bg / r_bp from the plant's own mesh
+/// direction), and returns the operating state there.
+#[derive(Debug, Clone)]
+pub struct ProfileDrive<'a> {
+    profile: &'a Profile,
+    /// r_bg / r_bp
+    ratio: f64,
+    /// segment of the latest look-up
+    hint: usize,
+}
+
+impl<'a> ProfileDrive<'a> {
+    /// The drive of `profile` for `plant`.
+    pub fn new(profile: &'a Profile, plant: &Plant) -> Self {
+        Self {
+            profile,
+            ratio: -plant.a[1] / plant.a[0],
+            hint: 0,
+        }
+    }
+
+    /// Set `plant`'s external torques for time `t_s`; the operating state there.
+    #[inline]
+    pub fn apply(&mut self, plant: &mut Plant, t_s: f64) -> Operating {
+        let op = self.profile.at(t_s, &mut self.hint);
+        let te = op.torque_n_m - plant.m[0] * op.alpha_rad_s2;
+        plant.f_ext[0] = te;
+        plant.f_ext[1] = -te * self.ratio;
+        op
+    }
+
+    /// One step of `nm` from `state` under the profile: the torques at the new time level,
+    /// then the step; the step's output and the operating state.
+    #[inline]
+    pub fn step<L: MeshLaw>(
+        &mut self,
+        nm: &Newmark,
+        plant: &mut Plant,
+        law: &mut L,
+        state: &mut State,
+    ) -> Result<(StepOutput, Operating), DynamicsError> {
+        let op = self.apply(plant, state.t + nm.dt);
+        Ok((nm.step(plant, law, state)?, op))
+    }
+}
+
+impl Record {
+    /// Append a profile step's operating state (after [`Record::push`]).
+    pub fn push_operating(&mut self, op: &Operating) {
+        self.speed_rpm
+            .push(op.omega_rad_s * 60.0 / std::f64::consts::TAU);
+        self.torque_n_m.push(op.torque_n_m);
+        self.shaft_angle_rad.push(op.angle_rad);
+    }
+}
+
 /// Integrate a profile run from `state` (`dynamics::profile`): a fixed step `dt_s`, every step
-/// recorded with the profile's speed, torque and shaft angle, the external torques of eqs.
-/// 1a-1b set at each new time level from the profile (T_p - J_p alpha on the pinion and the
-/// balancing load on the gear). `law` must follow the same profile (`GearMesh::follow`).
+/// recorded with the profile's speed, torque and shaft angle, the external torques set at each
+/// new time level by a [`ProfileDrive`]. `law` must follow the same profile
+/// (`GearMesh::follow`).
 pub fn run_profile<L: MeshLaw>(
     plant: &Plant,
     law: &mut L,
-    profile: &crate::dynamics::profile::Profile,
+    profile: &Profile,
     dt_s: f64,
     mut state: State,
     mut progress: impl FnMut(u64, u64),
 ) -> Result<Record, DynamicsError> {
     let n = (profile.duration_s() / dt_s).round() as usize;
     let mut plant = plant.clone();
-    // the balancing load torque's ratio r_bg / r_bp, from the plant's own mesh direction
-    let ratio = -plant.a[1] / plant.a[0];
-    let mut hint = 0;
-    let drive = |plant: &mut Plant, t: f64, hint: &mut usize| {
-        let op = profile.at(t, hint);
-        let te = op.torque_n_m - plant.m[0] * op.alpha_rad_s2;
-        plant.f_ext[0] = te;
-        plant.f_ext[1] = -te * ratio;
-        op
-    };
-    drive(&mut plant, state.t, &mut hint);
+    let mut drive = ProfileDrive::new(profile, &plant);
+    drive.apply(&mut plant, state.t);
     let nm = Newmark::new(&plant, dt_s);
     nm.initial_acceleration(&plant, law, &mut state)?;
     let mut rec = Record::with_capacity(n);
@@ -229,14 +293,10 @@ pub fn run_profile<L: MeshLaw>(
     rec.torque_n_m.reserve(n);
     rec.shaft_angle_rad.reserve(n);
     for i in 0..n {
-        let op = drive(&mut plant, state.t + dt_s, &mut hint);
-        let out = nm.step(&plant, law, &mut state)?;
+        let (out, op) = drive.step(&nm, &mut plant, law, &mut state)?;
         rec.newton_iterations += out.iterations as u64;
         rec.push(&state, &out);
-        rec.speed_rpm
-            .push(op.omega_rad_s * 60.0 / std::f64::consts::TAU);
-        rec.torque_n_m.push(op.torque_n_m);
-        rec.shaft_angle_rad.push(op.angle_rad);
+        rec.push_operating(&op);
         if i % 4096 == 0 {
             progress(i as u64, n as u64);
         }

@@ -40,7 +40,7 @@ impl Summary {
 
 /// Root attribute of a simulation file: the natural frequencies (Hz) of the mesh modes of the
 /// simulated model's linearisation (modes with at least
-/// [`crate::analysis::modes::LABEL_MIN_MESH_ENERGY`] of their strain energy in the mesh).
+/// [`crate::dynamics::modes::LABEL_MIN_MESH_ENERGY`] of their strain energy in the mesh).
 pub const MESH_MODES_ATTR: &str = "mesh_mode_frequencies_hz";
 
 /// The mesh-mode frequencies (Hz) a spectrum of a simulation file labels: those the file
@@ -55,8 +55,8 @@ pub fn mesh_modes_of_run(
     match r.attr_f64_array(obj, MESH_MODES_ATTR) {
         Ok(v) => Ok((v, true)),
         Err(_) => Ok((
-            crate::analysis::modes::natural_modes_from_config(cfg)?
-                .mesh_frequencies_hz(crate::analysis::modes::LABEL_MIN_MESH_ENERGY),
+            crate::dynamics::modes::natural_modes_from_config(cfg)?
+                .mesh_frequencies_hz(crate::dynamics::modes::LABEL_MIN_MESH_ENERGY),
             false,
         )),
     }
@@ -148,8 +148,8 @@ pub fn write_simulation_h5(
     w.attr_f64_array(
         "/",
         MESH_MODES_ATTR,
-        &crate::analysis::modes::natural_modes(&sim.plant, sim.k_model_mean_n_per_m)
-            .mesh_frequencies_hz(crate::analysis::modes::LABEL_MIN_MESH_ENERGY),
+        &crate::dynamics::modes::natural_modes(&sim.plant, sim.k_model_mean_n_per_m)
+            .mesh_frequencies_hz(crate::dynamics::modes::LABEL_MIN_MESH_ENERGY),
     )?;
     put_record(&mut w, "", &sim.record)?;
     w.write_atomic(path)

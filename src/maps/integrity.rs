@@ -4,7 +4,7 @@
 //! increasing axes, consistent shapes). Both run when a map is opened, never in the time
 //! loop.
 
-use super::store::{ContactMap, MapError, DDC_FIELDS, TDC_FIELDS};
+use super::map::{ContactMap, MapError, DDC_FIELDS, TDC_FIELDS};
 
 /// Attribute holding a dataset's blake3 checksum (hex) of its row-major little-endian bytes.
 pub const CHECKSUM_ATTR: &str = "blake3";

@@ -12,7 +12,7 @@
 //! error, or the edge values when clamping is asked for (h0 is then continued linearly with
 //! the edge compliance); outside the speed axis always an error.
 
-use super::store::{ContactMap, MapError};
+use super::map::{ContactMap, MapError};
 
 /// Quantities stored per node.
 const NQ: usize = 9;

@@ -8,13 +8,16 @@
 //!
 //! * [`grid`]: the axes from the configuration, point indexing, shards.
 //! * [`build`]: solving grid points (pure numerics, parallel, progress via a callback).
-//! * [`store`]: the map in memory, HDF5 write/read, merge of shards, provenance.
+//! * [`map`]: the map in memory (fields, axes, provenance) and its errors.
+//! * [`store`]: HDF5 write/read, merge of shards, the physics hash.
+//! * [`integrity`]: checksums and the checks a map passes before use.
 //! * [`lookup`]: fast interpolation for the time loop.
 
 pub mod build;
 pub mod grid;
 pub mod integrity;
 pub mod lookup;
+pub mod map;
 pub mod store;
 
 pub use build::{solve_point, PointResult};

@@ -137,7 +137,7 @@ pub struct SpectrumOptions {
     pub fmax_hz: Option<f64>,
     /// Logarithmic amplitude axis.
     pub log: bool,
-    /// Natural frequencies marked (Hz), e.g. from `analysis::modes`.
+    /// Natural frequencies marked (Hz), e.g. from `dynamics::modes`.
     pub natural_hz: Vec<f64>,
     /// Figure title (default: signal and record).
     pub title: Option<String>,

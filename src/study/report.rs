@@ -6,10 +6,10 @@
 use super::sweep::{SweepCase, SweepRow};
 use super::{findings, Cluster, FINDINGS};
 use crate::analysis::indicators::Indicators;
-use crate::analysis::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::config::{Config, ContactModel};
 use crate::dynamics::case::{static_mesh_stiffness, CaseError, Simulation};
 use crate::dynamics::coupled::{CheckDiff, CheckOutcome, WindowRun};
+use crate::dynamics::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::io::output::Summary;
 use crate::maps::ContactMap;
 use serde::Serialize;
@@ -175,25 +175,50 @@ impl StudySummary {
     /// The markdown report: each finding of the paper next to this program's number; `worst`
     /// is the crack severity of the three model runs.
     pub fn markdown(&self, cfg: &Config, worst: f64) -> String {
-        let s = self;
-        let um = |x: f64| x * 1e6;
-        let run = |m: ContactModel| s.runs.iter().find(|r| r.model == m).expect("all three run");
-        let (tra, ddc, tdc) = (
+        let mut o = String::new();
+        self.write_header(&mut o, cfg);
+        self.write_dte_findings(&mut o, worst);
+        self.write_spectrum_findings(&mut o);
+        self.write_indicator_findings(&mut o, worst);
+        self.write_stiffness_and_check(&mut o, worst);
+        self.write_differences(&mut o);
+        o
+    }
+
+    /// The traditional, DDC and TDC runs at the worst crack.
+    fn model_runs(&self) -> (&ModelRun, &ModelRun, &ModelRun) {
+        let run = |m: ContactModel| {
+            self.runs
+                .iter()
+                .find(|r| r.model == m)
+                .expect("all three run")
+        };
+        (
             run(ContactModel::Traditional),
             run(ContactModel::Ddc),
             run(ContactModel::Tdc),
-        );
-        let rows = |m: ContactModel| -> Vec<&SweepRow> {
-            s.sweep.iter().filter(|r| r.model == m).collect()
-        };
-        let rising = |m: ContactModel, f: fn(&SweepRow) -> f64| {
-            let r = rows(m);
-            r.len() > 1 && f(r[r.len() - 1]) > f(r[0])
-        };
-        let monotone = |m: ContactModel, f: fn(&SweepRow) -> f64| {
-            rows(m).windows(2).all(|w| f(w[1]) >= f(w[0]))
-        };
-        let mut o = String::new();
+        )
+    }
+
+    /// The sweep's rows of model `m`, in crack order.
+    fn sweep_rows(&self, m: ContactModel) -> Vec<&SweepRow> {
+        self.sweep.iter().filter(|r| r.model == m).collect()
+    }
+
+    /// Whether indicator `f` of model `m` is larger at the worst crack than without one.
+    fn rising(&self, m: ContactModel, f: fn(&SweepRow) -> f64) -> bool {
+        let r = self.sweep_rows(m);
+        r.len() > 1 && f(r[r.len() - 1]) > f(r[0])
+    }
+
+    /// Whether indicator `f` of model `m` never falls as the crack grows.
+    fn monotone(&self, m: ContactModel, f: fn(&SweepRow) -> f64) -> bool {
+        self.sweep_rows(m).windows(2).all(|w| f(w[1]) >= f(w[0]))
+    }
+
+    /// Title, provenance and the case, and the findings table's head.
+    fn write_header(&self, o: &mut String, cfg: &Config) {
+        let s = self;
         let _ = writeln!(o, "# tribogear: the paper's study reproduced\n");
         let _ = writeln!(
             o,
@@ -217,6 +242,12 @@ impl StudySummary {
             "| Paper (section 4) | Paper value | This program | Agrees |"
         );
         let _ = writeln!(o, "|---|---|---|---|");
+    }
+
+    /// Rows of the DTE's level, waveform and mesh harmonics (fig. 6, conclusion 2).
+    fn write_dte_findings(&self, o: &mut String, worst: f64) {
+        let um = |x: f64| x * 1e6;
+        let (_, ddc, tdc) = self.model_runs();
         let _ = writeln!(
         o,
         "| DTE peak-to-peak, DDC, {:.0} % crack (fig. 6) | {PAPER_P2P_DDC_UM} um | {:.2} um | {:+.0} % |",
@@ -255,6 +286,11 @@ impl StudySummary {
             .join(", "),
         yes(harm)
     );
+    }
+
+    /// Rows of the spectra: the frequency cluster and the modes (figs. 7-8).
+    fn write_spectrum_findings(&self, o: &mut String) {
+        let s = self;
         match &s.cluster {
             Some(c) => {
                 let _ = writeln!(
@@ -285,6 +321,16 @@ impl StudySummary {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    }
+
+    /// Rows of the indicators against the crack and between the models (fig. 9).
+    fn write_indicator_findings(&self, o: &mut String, worst: f64) {
+        let s = self;
+        let um = |x: f64| x * 1e6;
+        let (tra, ddc, _) = self.model_runs();
+        let rows = |m: ContactModel| self.sweep_rows(m);
+        let rising = |m: ContactModel, f: fn(&SweepRow) -> f64| self.rising(m, f);
+        let monotone = |m: ContactModel, f: fn(&SweepRow) -> f64| self.monotone(m, f);
         for m in [ContactModel::Ddc, ContactModel::Tdc] {
             let _ = writeln!(
             o,
@@ -353,6 +399,12 @@ impl StudySummary {
         worst * 100.0,
         um(tra.dte.peak_to_peak)
     );
+    }
+
+    /// The mesh stiffness (fig. 4b) and the check mode's section.
+    fn write_stiffness_and_check(&self, o: &mut String, worst: f64) {
+        let s = self;
+        let um = |x: f64| x * 1e6;
         let _ = writeln!(
         o,
         "\nMesh stiffness (fig. 4b): healthy mean {:.4e} N/m, minimum with the {:.0} % crack {:.4e} N/m.\n",
@@ -394,6 +446,14 @@ impl StudySummary {
                 }
             );
         }
+    }
+
+    /// Where and why the numbers differ from the paper.
+    fn write_differences(&self, o: &mut String) {
+        let s = self;
+        let um = |x: f64| x * 1e6;
+        let (_, ddc, tdc) = self.model_runs();
+        let q = &s.tdc_quasi_static_dte;
         let _ = writeln!(o, "## Where and why the numbers differ from the paper\n");
         let _ = writeln!(
         o,
@@ -423,7 +483,6 @@ impl StudySummary {
         um(tdc.dte.rms),
         um(ddc.dte.rms)
     );
-        o
     }
 }
 

@@ -26,8 +26,8 @@
 use nalgebra::{Matrix6, SymmetricEigen};
 use serde::Serialize;
 
+use super::{Plant, NDOF};
 use crate::config::Config;
-use crate::dynamics::{Plant, NDOF};
 
 /// Names of the generalized coordinates, in order.
 pub const DOF_NAMES: [&str; NDOF] = ["theta_p", "theta_g", "z_p", "z_g", "x_p", "x_g"];
