@@ -21,6 +21,7 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod maps;
+pub mod output;
 pub mod plot;
 pub mod provenance;
 pub mod stiffness;

@@ -4,8 +4,8 @@
 
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::simulate;
-use tribogear::io::output::Summary;
 use tribogear::maps::store::ContactMap;
+use tribogear::output::Summary;
 
 fn tiny() -> Config {
     Config::from_toml_str(include_str!("../configs/tiny.toml"), "tiny.toml").unwrap()

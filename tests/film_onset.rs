@@ -7,8 +7,8 @@
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::{map_law, simulate, static_sharing, CaseSetup};
 use tribogear::dynamics::PairLaw;
-use tribogear::io::output::Summary;
 use tribogear::maps::store::ContactMap;
+use tribogear::output::Summary;
 
 /// The tiny test configuration with a load axis fine enough for 0.3 % (13 loads instead of
 /// 7: cells of ratio 1.6 in load, not 2.6) and a given lightest load, as a fraction of the

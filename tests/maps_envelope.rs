@@ -6,8 +6,8 @@
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::simulate;
 use tribogear::geometry::GearPair;
-use tribogear::io::output::Summary;
 use tribogear::maps::store::{physics_hash, ContactMap, MapError};
+use tribogear::output::Summary;
 
 /// The tiny configuration with 13 loads (cells of ratio 1.6 in load, as tests/film_onset.rs)
 /// and the load axis 1-300 % of the single-pair force T_p / r_bp at `torque_n_m`.

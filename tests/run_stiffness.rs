@@ -120,7 +120,7 @@ fn ddc_dynamic_mesh_stiffness_is_near_the_static_one_and_the_file_keeps_its_mode
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("ddc.h5");
-    tribogear::io::output::write_simulation_h5(&path, &cfg, &sim, "test").unwrap();
+    tribogear::output::write_simulation_h5(&path, &cfg, &sim, "test").unwrap();
     let f = H5Reader::open(&path).unwrap();
     let (ks, shape) = f.dataset_f64("pair_stiffness").unwrap();
     assert_eq!(shape, vec![k_m.len(), 2]);
@@ -133,7 +133,7 @@ fn ddc_dynamic_mesh_stiffness_is_near_the_static_one_and_the_file_keeps_its_mode
         .all(|(i, &v)| v == ks[2 * i] + ks[2 * i + 1]));
     // the stored mesh modes are those of `modes --model ddc`, not the constant-Hertz ones
     let stored = f
-        .attr_f64_array("/", tribogear::io::output::MESH_MODES_ATTR)
+        .attr_f64_array("/", tribogear::output::MESH_MODES_ATTR)
         .unwrap();
     let lin = tribogear::analysis::modes::linearisation(&cfg, &stat).unwrap();
     let expect = lin

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use tribogear::analysis::indicators::Indicators;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::coupled::{check, CheckDiff, CheckSettings, FilmModel, WindowRun};
-use tribogear::io::output::{write_check_h5, Summary};
+use tribogear::output::{write_check_h5, Summary};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]

@@ -255,7 +255,7 @@ pub fn run(c: Command) -> Result<()> {
                     .as_ref()
                     .context("--modes: the file stores no configuration")?;
                 let r = tribogear::io::h5::H5Reader::open(&a.file)?;
-                let (natural, stored) = tribogear::io::output::mesh_modes_of_run(&r, "/", cfg)?;
+                let (natural, stored) = tribogear::output::mesh_modes_of_run(&r, "/", cfg)?;
                 if !stored {
                     eprintln!(
                         "note: {} stores no mesh modes of its model (older version); marking the \

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use tribogear::config::ContactModel;
 use tribogear::dynamics::case::simulate;
 use tribogear::dynamics::coupled::{check, CheckSettings};
-use tribogear::io::output::{write_check_h5, write_simulation_h5};
+use tribogear::output::{write_check_h5, write_simulation_h5};
 use tribogear::plot::{self, figures, SimRecord};
 use tribogear::stiffness::mesh::MeshStiffness;
 use tribogear::study::report::{self, CheckSummary, ModelRun, StudySummary, PAPER_CLUSTER_BAND_HZ};
@@ -117,7 +117,7 @@ pub fn run(a: Args) -> Result<()> {
         .iter()
         .map(|r| {
             let h5 = tribogear::io::h5::H5Reader::open(std::path::Path::new(&r.file))?;
-            Ok(tribogear::io::output::mesh_modes_of_run(&h5, "/", &cfg)?.0)
+            Ok(tribogear::output::mesh_modes_of_run(&h5, "/", &cfg)?.0)
         })
         .collect::<Result<Vec<Vec<f64>>>>()?;
     let natural = naturals[2].clone();

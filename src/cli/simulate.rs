@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::case::simulate;
-use tribogear::io::output::{simulation_csv, write_simulation_h5, Summary};
+use tribogear::output::{simulation_csv, write_simulation_h5, Summary};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]

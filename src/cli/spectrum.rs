@@ -96,7 +96,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let x = &x[x.len() - revs * per_rev..];
     let s = amplitude_spectrum(x, 1.0 / dt);
-    let (natural, stored) = tribogear::io::output::mesh_modes_of_run(&r, "/", &cfg)?;
+    let (natural, stored) = tribogear::output::mesh_modes_of_run(&r, "/", &cfg)?;
     if !stored {
         eprintln!(
             "note: {} stores no mesh modes of its model (written by an older version); labelling \

@@ -80,4 +80,3 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 }
 
 pub mod h5;
-pub mod output;

@@ -10,8 +10,8 @@ use crate::analysis::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::config::{Config, ContactModel};
 use crate::dynamics::case::{static_mesh_stiffness, CaseError, Simulation};
 use crate::dynamics::coupled::{CheckDiff, CheckOutcome, WindowRun};
-use crate::io::output::Summary;
 use crate::maps::ContactMap;
+use crate::output::Summary;
 use serde::Serialize;
 use std::fmt::Write as _;
 

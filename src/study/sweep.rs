@@ -5,8 +5,8 @@
 use crate::config::{Config, ContactModel};
 use crate::dynamics::case::{simulate, CaseError};
 use crate::error::{ConfigError, UnknownContactModel};
-use crate::io::output::Summary;
 use crate::maps::ContactMap;
+use crate::output::Summary;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
