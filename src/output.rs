@@ -84,41 +84,115 @@ pub fn put_provenance(w: &mut H5Writer, cfg: &Config, map_hash: &str) -> Result<
 }
 
 /// The datasets of a recorded window under `prefix` ("" for the root, or a group such as
-/// "surrogate/"): t, the six coordinates, dte, mesh_force and the per-pair (n x 2) arrays.
+/// "surrogate/"): the coordinates `time` (s) and `pair` (tooth-pair slot 0, 1), t, the six
+/// coordinates, dte, mesh_force and the per-pair (n x 2) arrays, each with `units`,
+/// `long_name` and its named dimensions (docs/schema.md, "Run file").
 pub fn put_record(w: &mut H5Writer, prefix: &str, r: &Record) -> Result<(), H5Error> {
     let n = r.t.len();
     let at = |name: &str| format!("{prefix}{name}");
-    w.dataset_f64(&at("t"), &r.t, &[n], "s")?;
-    let names = [
-        ("theta_p", "rad"),
-        ("theta_g", "rad"),
-        ("z_p", "m"),
-        ("z_g", "m"),
-        ("x_p", "m"),
-        ("x_g", "m"),
-    ];
-    for (i, (name, units)) in names.iter().enumerate() {
-        w.dataset_f64(&at(name), &r.coordinate(i), &[n], units)?;
-    }
-    w.dataset_f64(&at("dte"), &r.dte, &[n], "m")?;
-    w.dataset_f64(&at("mesh_force"), &r.mesh_force, &[n], "N")?;
-    w.dataset_f64(&at("tooth_force"), &pairs(&r.tooth_force), &[n, 2], "N")?;
-    w.dataset_f64(&at("mu"), &pairs(&r.mu), &[n, 2], "1")?;
-    w.dataset_f64(&at("h_c"), &pairs(&r.h_c), &[n, 2], "m")?;
-    w.dataset_f64(&at("s"), &pairs(&r.s), &[n, 2], "m")?;
-    w.dataset_f64(
-        &at("pair_stiffness"),
-        &pairs(&r.pair_stiffness),
-        &[n, 2],
-        "N/m",
+    let (time, pair) = (at("time"), at("pair"));
+    w.dataset_f64(&time, &r.t, &[n], "s")?;
+    w.coordinate(&time, "time")?;
+    w.dataset_i64(&pair, &[0, 1], &[2], "1")?;
+    w.coordinate(
+        &pair,
+        "tooth-pair slot: 0 the pair nearer the start of the path of contact, 1 the pair \
+         further along (empty in single contact)",
     )?;
-    w.dataset_f64(&at("mesh_stiffness"), &r.mesh_stiffness(), &[n], "N/m")?;
-    w.dataset_f64(&at("ldf"), &pairs(&r.ldf), &[n, 2], "1")?;
+    let mut series = |name: &str, v: &[f64], units: &str, long_name: &str| {
+        w.dataset_f64(&at(name), v, &[n], units)?;
+        w.dims(&at(name), &[&time], long_name)
+    };
+    series(
+        "t",
+        &r.t,
+        "s",
+        "time (the same values as the coordinate time)",
+    )?;
+    let names = [
+        (
+            "theta_p",
+            "rad",
+            "pinion torsional vibration angle (about the nominal rotation)",
+        ),
+        (
+            "theta_g",
+            "rad",
+            "gear torsional vibration angle (about the nominal rotation)",
+        ),
+        ("z_p", "m", "pinion displacement along the line of action"),
+        ("z_g", "m", "gear displacement along the line of action"),
+        ("x_p", "m", "pinion displacement off the line of action"),
+        ("x_g", "m", "gear displacement off the line of action"),
+    ];
+    for (i, (name, units, long_name)) in names.iter().enumerate() {
+        series(name, &r.coordinate(i), units, long_name)?;
+    }
+    series(
+        "dte",
+        &r.dte,
+        "m",
+        "dynamic transmission error eps_d = r_bp theta_p - r_bg theta_g + z_p - z_g (includes the backlash)",
+    )?;
+    series("mesh_force", &r.mesh_force, "N", "total mesh force")?;
+    series(
+        "mesh_stiffness",
+        &r.mesh_stiffness(),
+        "N/m",
+        "mesh stiffness (sum of the pairs' tangent stiffnesses)",
+    )?;
     if !r.speed_rpm.is_empty() {
         // profile runs: the operating state the run followed
-        w.dataset_f64(&at("speed"), &r.speed_rpm, &[n], "rpm")?;
-        w.dataset_f64(&at("torque"), &r.torque_n_m, &[n], "N m")?;
-        w.dataset_f64(&at("shaft_angle"), &r.shaft_angle_rad, &[n], "rad")?;
+        series(
+            "speed",
+            &r.speed_rpm,
+            "rpm",
+            "pinion speed of the operating profile",
+        )?;
+        series(
+            "torque",
+            &r.torque_n_m,
+            "N m",
+            "pinion torque of the operating profile",
+        )?;
+        series(
+            "shaft_angle",
+            &r.shaft_angle_rad,
+            "rad",
+            "prescribed pinion rotation that times the mesh",
+        )?;
+    }
+    let per_pair = [
+        (
+            "tooth_force",
+            &r.tooth_force,
+            "N",
+            "tooth-pair normal force",
+        ),
+        ("mu", &r.mu, "1", "signed friction coefficient of the pair"),
+        ("h_c", &r.h_c, "m", "central film thickness of the pair"),
+        (
+            "s",
+            &r.s,
+            "m",
+            "mesh position of the pair from N1 along the line of action (NaN out of contact)",
+        ),
+        (
+            "pair_stiffness",
+            &r.pair_stiffness,
+            "N/m",
+            "tangent stiffness of the pair under its dynamic force (0 unloaded)",
+        ),
+        (
+            "ldf",
+            &r.ldf,
+            "1",
+            "load-distribution factor F_j / F_m of eq. 13",
+        ),
+    ];
+    for (name, v, units, long_name) in per_pair {
+        w.dataset_f64(&at(name), &pairs(v), &[n, 2], units)?;
+        w.dims(&at(name), &[&time, &pair], long_name)?;
     }
     Ok(())
 }

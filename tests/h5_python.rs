@@ -3,7 +3,7 @@
 //! as `str`), and a file written by h5py read by `H5Reader`.
 //!
 //! Needs `python3` with h5py (`pip install h5py`). Without it the tests print
-//! "skipped: h5py not available" to stderr and pass, unless `TRIBOGEAR_REQUIRE_H5PY=1`, in
+//! "skipped: `import h5py, numpy` fails" to stderr and pass, unless `TRIBOGEAR_REQUIRE_H5PY=1`, in
 //! which case they fail (CI sets it). `TRIBOGEAR_PYTHON` overrides the interpreter.
 
 use std::path::{Path, PathBuf};
@@ -12,25 +12,12 @@ use std::process::Command;
 use serde_json::json;
 use tribogear::io::h5::{H5Reader, H5Writer};
 
-fn python() -> String {
-    std::env::var("TRIBOGEAR_PYTHON").unwrap_or_else(|_| "python3".into())
-}
+mod common;
+use common::python::{modules_available, python};
 
 /// True if python3 + h5py can be used; otherwise skip (or fail when required).
 fn h5py_available(test: &str) -> bool {
-    let out = Command::new(python())
-        .args(["-c", "import h5py, numpy; print(h5py.__version__)"])
-        .output();
-    let reason = match out {
-        Ok(o) if o.status.success() => return true,
-        Ok(o) => String::from_utf8_lossy(&o.stderr).trim().to_string(),
-        Err(e) => format!("cannot run {}: {e}", python()),
-    };
-    if std::env::var("TRIBOGEAR_REQUIRE_H5PY").as_deref() == Ok("1") {
-        panic!("{test}: TRIBOGEAR_REQUIRE_H5PY=1 but h5py is not importable: {reason}");
-    }
-    eprintln!("{test}: skipped: h5py not available ({reason})");
-    false
+    modules_available(test, "h5py, numpy")
 }
 
 fn script() -> PathBuf {

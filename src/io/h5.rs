@@ -18,12 +18,27 @@
 //! * Every `dataset_*` write takes a `units` string, stored as the dataset's `"units"`
 //!   attribute (use `"1"` for dimensionless quantities, `""` for flags/counters if nothing
 //!   better applies).
+//! * Named dimensions ([`H5Writer::coordinate`], [`H5Writer::dims`]) follow the netCDF-4
+//!   attribute conventions that h5netcdf (and so `xarray.open_dataset(.., engine="h5netcdf")`)
+//!   reads without object references, which the binding cannot write into attributes
+//!   (`DIMENSION_LIST` is a variable-length sequence of references): a coordinate is a
+//!   dimension scale (`CLASS`, `NAME`, `_Netcdf4Dimid`), a data variable names its
+//!   dimensions by their ids (`_Netcdf4Coordinates`, read by h5netcdf only on datasets that
+//!   are themselves marked `CLASS = "DIMENSION_SCALE"`, so data variables carry that mark
+//!   and an id of their own too). See docs/schema.md.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Name of the attribute that carries a dataset's units.
 pub const UNITS_ATTR: &str = "units";
+
+/// netCDF-4 / HDF5 dimension-scale attributes ([`H5Writer::coordinate`], [`H5Writer::dims`]).
+const CLASS_ATTR: &str = "CLASS";
+const DIMENSION_SCALE: &str = "DIMENSION_SCALE";
+const NAME_ATTR: &str = "NAME";
+const DIMID_ATTR: &str = "_Netcdf4Dimid";
+const COORDINATES_ATTR: &str = "_Netcdf4Coordinates";
 
 /// Errors of the HDF5 layer. Every variant names the file or object concerned.
 #[derive(Debug, thiserror::Error)]
@@ -115,8 +130,12 @@ fn normalise(path: &str) -> String {
 #[derive(Debug, Clone, PartialEq)]
 enum Attr {
     Str(String),
+    /// Fixed-length ASCII (h5py: `bytes`), what the dimension-scale conventions compare.
+    Ascii(String),
     F64(f64),
     I64(i64),
+    I32(i32),
+    I32Array(Vec<i32>),
     F64Array(Vec<f64>),
 }
 
@@ -195,6 +214,8 @@ impl GroupNode {
 #[derive(Debug, Clone, Default)]
 pub struct H5Writer {
     root: GroupNode,
+    /// Next netCDF-4 dimension id: unique within the file, coordinates and data variables.
+    next_dimid: i32,
 }
 
 impl H5Writer {
@@ -328,6 +349,124 @@ impl H5Writer {
         self.set_attr(obj, name, Attr::F64Array(value.to_vec()))
     }
 
+    /// The dataset written at `path`.
+    fn dataset_node(&mut self, path: &str) -> Result<&mut DatasetNode, H5Error> {
+        let parts = components(path)?;
+        let missing = || H5Error::Path {
+            name: path.to_string(),
+            message: "no dataset of that name written yet".into(),
+        };
+        let (last, parents) = parts.split_last().ok_or_else(missing)?;
+        let parent = self.root.group_mut(parents, path, false)?;
+        parent.datasets.get_mut(*last).ok_or_else(missing)
+    }
+
+    fn take_dimid(&mut self) -> i32 {
+        self.next_dimid += 1;
+        self.next_dimid - 1
+    }
+
+    /// Make the 1-D dataset at `path` the coordinate variable of the dimension named like
+    /// it (its last path component): the values label that axis for every dataset of its
+    /// group and the groups below that names it in [`H5Writer::dims`]. `long_name` is the
+    /// CF attribute of that name.
+    pub fn coordinate(&mut self, path: &str, long_name: &str) -> Result<(), H5Error> {
+        let id = self.take_dimid();
+        let name = components(path)?
+            .last()
+            .copied()
+            .unwrap_or_default()
+            .to_string();
+        let ds = self.dataset_node(path)?;
+        if ds.shape.len() != 1 {
+            return Err(H5Error::Shape {
+                name: path.to_string(),
+                expected: "one dimension (a coordinate)".into(),
+                found: format!("{:?}", ds.shape),
+            });
+        }
+        ds.attrs
+            .insert(CLASS_ATTR.into(), Attr::Ascii(DIMENSION_SCALE.into()));
+        ds.attrs.insert(NAME_ATTR.into(), Attr::Ascii(name));
+        ds.attrs.insert(DIMID_ATTR.into(), Attr::I32(id));
+        ds.attrs
+            .insert("long_name".into(), Attr::Str(long_name.to_string()));
+        Ok(())
+    }
+
+    /// Name the dimensions of the dataset at `path`, one coordinate (a path given to
+    /// [`H5Writer::coordinate`]) per axis, in the dataset's group or a group above it and as
+    /// long as the axis; `long_name` is the CF attribute of that name.
+    pub fn dims(&mut self, path: &str, coords: &[&str], long_name: &str) -> Result<(), H5Error> {
+        let parts = components(path)?;
+        let group = &parts[..parts.len().saturating_sub(1)];
+        let shape = self.dataset_node(path)?.shape.clone();
+        if coords.len() != shape.len() {
+            return Err(H5Error::Shape {
+                name: path.to_string(),
+                expected: format!("{} dimension names", shape.len()),
+                found: format!("{} ({coords:?})", coords.len()),
+            });
+        }
+        let mut ids = Vec::with_capacity(coords.len());
+        for (axis, c) in coords.iter().enumerate() {
+            let cparts = components(c)?;
+            let above = group.starts_with(&cparts[..cparts.len().saturating_sub(1)]);
+            let node = self.dataset_node(c)?;
+            let id = match node.attrs.get(DIMID_ATTR) {
+                Some(Attr::I32(id)) if above && node.attrs.contains_key(NAME_ATTR) => *id,
+                _ => {
+                    return Err(H5Error::Path {
+                        name: path.to_string(),
+                        message: format!(
+                            "'{c}' is not a coordinate in the group of the dataset or above it"
+                        ),
+                    })
+                }
+            };
+            if node.shape != [shape[axis]] {
+                return Err(H5Error::Shape {
+                    name: path.to_string(),
+                    expected: format!(
+                        "axis {axis} as long as its coordinate '{c}' {:?}",
+                        node.shape
+                    ),
+                    found: format!("{shape:?}"),
+                });
+            }
+            ids.push(id);
+        }
+        // a data variable is marked as a dimension of its group (see the module doc), so one
+        // named like a coordinate of a group above would hide that dimension there
+        let name = parts.last().copied().unwrap_or_default();
+        for depth in 0..group.len() {
+            let above = self.root.group_mut(&group[..depth], path, false)?;
+            if above
+                .datasets
+                .get(name)
+                .is_some_and(|d| d.attrs.contains_key(NAME_ATTR))
+            {
+                return Err(H5Error::Path {
+                    name: path.to_string(),
+                    message: format!(
+                        "named like the coordinate '{}' above it, whose dimension it would hide",
+                        [&group[..depth], &[name]].concat().join("/")
+                    ),
+                });
+            }
+        }
+        let own = self.take_dimid();
+        let ds = self.dataset_node(path)?;
+        ds.attrs
+            .insert(CLASS_ATTR.into(), Attr::Ascii(DIMENSION_SCALE.into()));
+        ds.attrs.insert(DIMID_ATTR.into(), Attr::I32(own));
+        ds.attrs
+            .insert(COORDINATES_ATTR.into(), Attr::I32Array(ids));
+        ds.attrs
+            .insert("long_name".into(), Attr::Str(long_name.to_string()));
+        Ok(())
+    }
+
     /// Serialise to the bytes of an HDF5 file.
     pub fn to_bytes(&self) -> Result<Vec<u8>, H5Error> {
         let mut fb = hdf5_pure::FileBuilder::new();
@@ -369,8 +508,11 @@ fn attr_value(a: &Attr) -> hdf5_pure::AttrValue {
     use hdf5_pure::AttrValue;
     match a {
         Attr::Str(s) => AttrValue::VarLenString(s.clone()),
+        Attr::Ascii(s) => AttrValue::AsciiString(s.clone()),
         Attr::F64(v) => AttrValue::F64(*v),
         Attr::I64(v) => AttrValue::I64(*v),
+        Attr::I32(v) => AttrValue::I32(*v),
+        Attr::I32Array(v) => AttrValue::I32Array(v.clone()),
         Attr::F64Array(v) => AttrValue::F64Array(v.clone()),
     }
 }

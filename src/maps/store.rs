@@ -160,6 +160,58 @@ pub const TDC_FIELDS: [(&str, &str); 12] = [
 /// Names and units of the dry contact datasets.
 pub const DDC_FIELDS: [(&str, &str); 3] = [("h0", "m"), ("compliance", "m/N"), ("p_max", "Pa")];
 
+/// The map's root coordinates, which name the dimensions of its datasets: (dataset, the
+/// `axes/` dataset holding the same values, its long name there, units, long name).
+const MAP_COORDINATES: [(&str, &str, &str, &str, &str); 4] = [
+    (
+        "speed",
+        "speed_rpm",
+        "pinion speed axis",
+        "rpm",
+        "pinion speed",
+    ),
+    (
+        "load",
+        "load",
+        "tooth-pair normal load axis",
+        "N",
+        "tooth-pair normal load",
+    ),
+    (
+        "position",
+        "position",
+        "mesh position axis",
+        "m",
+        "mesh position s from N1 along the line of action",
+    ),
+    (
+        "crack",
+        "crack",
+        "crack severity axis",
+        "1",
+        "crack severity (structural stiffness only)",
+    ),
+];
+
+/// The CF `long_name` of a contact field ([`TDC_FIELDS`], [`DDC_FIELDS`]).
+fn field_long_name(name: &str) -> &'static str {
+    match name {
+        "h0" => "rigid-body approach h0 of eq. 15",
+        "compliance" => "contact compliance dh0/dF, eq. 9",
+        "h_c" => "central film thickness",
+        "h_min" => "minimum film thickness",
+        "h_c_upper" => "largest film over the Hertzian zone",
+        "mu" => "signed friction coefficient (friction on the pinion along rolling over the normal force)",
+        "p_max" => "maximum pressure",
+        "squeeze_damping" => "quasi-static squeeze damping dF/d(dh0/dt)",
+        "dynamic_compliance" => "film dynamic compliance at the film match frequency",
+        "residual_p" => "pressure residual of eq. 19",
+        "residual_w" => "load residual of eq. 19",
+        "iterations" => "Newton iterations",
+        _ => "",
+    }
+}
+
 /// Provenance of a map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapProvenance {
@@ -571,26 +623,95 @@ impl ContactMap {
         w.f64("axes/load", &g.loads_n, &[nl], "N")?;
         w.f64("axes/position", &g.positions_m, &[np], "m")?;
         w.f64("axes/crack", &g.cracks, &[nc], "1")?;
+        // the axes once more as the root's coordinates, which name the dimensions of every
+        // dataset (docs/schema.md, "Map file"); `axes/` stays for the readers that use it
+        for (coord, axis, v, units, long_name) in MAP_COORDINATES {
+            let data = match axis {
+                "speed_rpm" => &g.speeds_rpm,
+                "load" => &g.loads_n,
+                "position" => &g.positions_m,
+                _ => &g.cracks,
+            };
+            w.f64(coord, data, &[data.len()], units)?;
+            w.0.coordinate(coord, long_name)?;
+            // not marked with dims: `axes/load`, `axes/position`, `axes/crack` are named like
+            // their coordinate, which names their dimension for h5netcdf already, and marking
+            // them would make each a dimension of `axes/` that hides the root's of that name
+            w.0.attr_str(&format!("axes/{axis}"), "long_name", v)?;
+        }
+        let (contact, dry) = (["speed", "load", "position"], ["load", "position"]);
         for ((name, units), data) in TDC_FIELDS.iter().zip(&self.tdc) {
-            w.f64(&format!("tdc/{name}"), data, &[ns, nl, np], units)?;
+            let ds = format!("tdc/{name}");
+            w.f64(&ds, data, &[ns, nl, np], units)?;
+            w.0.dims(
+                &ds,
+                &contact,
+                &format!("lubricated contact: {}", field_long_name(name)),
+            )?;
         }
         let k_c: Vec<f64> = self.tdc[1].iter().map(|c| 1.0 / c).collect();
         w.f64("tdc/k_c", &k_c, &[ns, nl, np], "N/m")?;
+        w.0.dims(
+            "tdc/k_c",
+            &contact,
+            "lubricated contact: contact stiffness 1/compliance",
+        )?;
         w.u8("tdc/ok", &self.tdc_ok, &[ns, nl, np])?;
+        w.0.dims(
+            "tdc/ok",
+            &contact,
+            "lubricated contact: 1 = the EHL solve converged",
+        )?;
         for ((name, units), data) in DDC_FIELDS.iter().zip(&self.ddc) {
-            w.f64(&format!("ddc/{name}"), data, &[nl, np], units)?;
+            let ds = format!("ddc/{name}");
+            w.f64(&ds, data, &[nl, np], units)?;
+            w.0.dims(
+                &ds,
+                &dry,
+                &format!("dry contact: {}", field_long_name(name)),
+            )?;
         }
         let k_c: Vec<f64> = self.ddc[1].iter().map(|c| 1.0 / c).collect();
         w.f64("ddc/k_c", &k_c, &[nl, np], "N/m")?;
+        w.0.dims(
+            "ddc/k_c",
+            &dry,
+            "dry contact: contact stiffness 1/compliance",
+        )?;
         w.u8("ddc/ok", &self.ddc_ok, &[nl, np])?;
+        w.0.dims("ddc/ok", &dry, "dry contact: 1 = the dry solve converged")?;
         w.u8("done", &self.done, &[ns, nl, np])?;
+        w.0.dims(
+            "done",
+            &contact,
+            "1 = map point solved (partial maps: shards, checkpoints)",
+        )?;
         w.f64("structure/k_li", &self.k_li, &[nc, np], "N/m")?;
+        w.0.dims(
+            "structure/k_li",
+            &["crack", "position"],
+            "load-independent tooth-pair stiffness k_li of eq. 10",
+        )?;
         let (ke_dry, ke_lub) = self.equivalent_stiffness();
         w.f64("ddc/k_e", &ke_dry, &[nc, nl, np], "N/m")?;
+        w.0.dims(
+            "ddc/k_e",
+            &["crack", "load", "position"],
+            "dry contact: equivalent pair stiffness 1/(1/k_li + compliance), eq. 10",
+        )?;
         w.f64("tdc/k_e", &ke_lub, &[ns, nc, nl, np], "N/m")?;
+        w.0.dims(
+            "tdc/k_e",
+            &["speed", "crack", "load", "position"],
+            "lubricated contact: equivalent pair stiffness 1/(1/k_li + compliance), eq. 10",
+        )?;
         let idx: Vec<i64> = self.failures.iter().map(|f| f.0 as i64).collect();
         w.0.dataset_i64("failures/index", &idx, &[idx.len()], "1")?;
         w.0.attr_str("failures/index", CHECKSUM_ATTR, &checksum_i64(&idx))?;
+        w.0.coordinate(
+            "failures/index",
+            "flat index (speed, load, position; row-major) of a failed lubricated point",
+        )?;
         let msgs: Vec<String> = self.failures.iter().map(|f| f.1.clone()).collect();
         w.0.attr_str("failures/index", "messages", &msgs.join("\n"))?;
         w.0.write_atomic(path)?;
@@ -705,6 +826,10 @@ impl ContactMap {
             f64_at("ddc/k_c", Some(&dry))?;
             f64_at("ddc/k_e", Some(&[nc, nl, np]))?;
             f64_at("tdc/k_e", Some(&[ns, nc, nl, np]))?;
+            // the root coordinates (maps written before they existed have none)
+            for (coord, ..) in MAP_COORDINATES.iter().filter(|c| r.has(c.0)) {
+                f64_at(coord, None)?;
+            }
         }
         let idx = r.dataset_i64("failures/index")?.0;
         check("failures/index", checksum_i64(&idx))?;

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod ehl;
+pub mod python;
 
 use assert_cmd::Command;
 
