@@ -12,7 +12,7 @@ use tribogear::config::ContactModel;
 use tribogear::dynamics::coupled::{
     check, check_profile, CheckDiff, CheckSettings, FilmModel, WindowRun,
 };
-use tribogear::io::output::{write_check_h5, Summary};
+use tribogear::output::{write_check_h5, Summary};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
