@@ -30,6 +30,8 @@ struct Inputs {
     ddc: String,
     healthy: String,
     sweep: String,
+    /// A run-up 1200 -> 2400 rpm (Hertz model, crack 70 %) under an operating profile.
+    runup: String,
 }
 
 /// Map, runs and sweep table shared by the tests of this file (built once).
@@ -57,6 +59,26 @@ fn inputs() -> &'static Inputs {
                 "--out", out,
             ]);
         }
+        let prof = dir.join("up.csv");
+        std::fs::write(
+            &prof,
+            "t_s,speed_rpm,torque_n_m\n0,1200,500\n0.05,1200,500\n0.45,2400,500\n",
+        )
+        .unwrap();
+        let runup = p("runup.h5");
+        run(&[
+            "simulate",
+            "--config",
+            TINY,
+            "--model",
+            "hertz",
+            "--crack",
+            "0.7",
+            "--profile",
+            prof.to_str().unwrap(),
+            "--out",
+            &runup,
+        ]);
         run(&[
             "sweep", "--config", TINY, "--maps", &map, "--models", "ddc,tdc", "--cracks", "0,0.7",
             "--out", &sweep,
@@ -69,6 +91,7 @@ fn inputs() -> &'static Inputs {
             ddc,
             healthy,
             sweep,
+            runup,
         }
     })
 }
@@ -94,6 +117,17 @@ fn check_both(stem: &Path, title: &str) {
         "{}: title `{title}` not in the SVG",
         stem.display()
     );
+}
+
+/// The text elements of an SVG (their contents, trimmed).
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
 }
 
 /// No temporary file left next to the outputs named `stems` (only those: the other tests of
@@ -129,6 +163,24 @@ fn plot_timeseries_png_and_svg() {
     let svg = std::fs::read_to_string(out.with_extension("svg")).unwrap();
     assert!(svg.contains("time (ms)") && svg.contains("µm"));
     assert!(svg.contains("DDC") && svg.contains("TDC"));
+    // two runs: both curves, their difference in a panel of its own, the cracked tooth's
+    // entries marked; the default title names the case they share
+    assert!(svg.contains("difference DDC - TDC"), "no difference panel");
+    assert!(svg.contains("crack enters"), "crack engagement not marked");
+    let auto = i.dir.join("fig6auto.svg");
+    run(&[
+        "plot",
+        "timeseries",
+        &i.ddc,
+        &i.tdc,
+        "--out",
+        auto.to_str().unwrap(),
+    ]);
+    let svg = std::fs::read_to_string(&auto).unwrap();
+    assert!(
+        svg.contains("DTE: DDC vs TDC, crack 70 %, 2400 rpm, 500 N m"),
+        "case not in the title"
+    );
     // per-slot signal, default title, one format by extension
     let png = i.dir.join("hc.png");
     run(&[
@@ -201,6 +253,170 @@ fn plot_spectrum_png_and_svg() {
         log.to_str().unwrap(),
     ]);
     check_both(&log, "Spectrum of DTE");
+    // the log axis in one format: powers of ten, no plain decimals or exponent forms beside
+    let svg = std::fs::read_to_string(log.with_extension("svg")).unwrap();
+    let texts = svg_texts(&svg);
+    assert!(
+        texts.iter().any(|t| t.starts_with("10⁻")),
+        "no power-of-ten ticks"
+    );
+    let plain = |t: &String| t.parse::<f64>().is_ok_and(|v| v != 0.0 && v < 1.0);
+    assert!(
+        !texts.iter().any(|t| t.contains("e-") || plain(t)),
+        "mixed tick formats: {texts:?}"
+    );
+    assert!(
+        svg.contains("TDC, crack 70 %, 2400 rpm, 500 N m"),
+        "case not in the title"
+    );
+}
+
+/// `--width/--height/--dpi` on every kind: the PNG has the requested pixels; --dpi alone
+/// scales the default size; values outside the ranges are refused naming option, value and
+/// range.
+#[test]
+fn plot_size_options_set_the_pixels_and_are_checked() {
+    let i = inputs();
+    let png = i.dir.join("sized.png");
+    run(&[
+        "plot",
+        "stiffness",
+        "--config",
+        TINY,
+        "--samples",
+        "16",
+        "--width",
+        "800",
+        "--height",
+        "500",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(png_size(&png), (800, 500));
+    let png = i.dir.join("dpi.png");
+    run(&[
+        "plot",
+        "timeseries",
+        &i.tdc,
+        "--dpi",
+        "200",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        png_size(&png),
+        (2000, 1240),
+        "default 1000 x 620 at 200 dpi"
+    );
+    for (kind, file) in [
+        ("spectrum", &i.tdc),
+        ("overlay", &i.tdc),
+        ("spectrogram", &i.runup),
+        ("indicators", &i.sweep),
+    ] {
+        let e = fails(&["plot", kind, file, "--width", "10", "--out", "x.png"]);
+        assert!(
+            e.contains("--width 10") && e.contains("200") && e.contains("12000"),
+            "{kind}: {e}"
+        );
+    }
+    let e = fails(&[
+        "plot", "film", "--runs", &i.tdc, "--height", "99999", "--out", "x.png",
+    ]);
+    assert!(e.contains("--height 99999"), "{e}");
+    let e = fails(&["plot", "timeseries", &i.tdc, "--dpi", "0", "--out", "x.png"]);
+    assert!(e.contains("--dpi 0") && e.contains("600"), "{e}");
+}
+
+/// `plot spectrum --order` of a run-up: the x axis in orders, mesh orders 42 and 84 marked,
+/// sidebands 42 +- n (n <= 6) labelled at their peaks.
+#[test]
+fn plot_order_spectrum_of_a_run_up() {
+    let i = inputs();
+    let out = i.dir.join("orders");
+    run(&[
+        "plot",
+        "spectrum",
+        "--order",
+        &i.runup,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    check_both(&out, "Order spectrum of DTE");
+    let svg = std::fs::read_to_string(out.with_extension("svg")).unwrap();
+    assert!(svg.contains("order (events per pinion revolution)"));
+    let texts = svg_texts(&svg);
+    let has = |t: &str| texts.iter().any(|x| x == t);
+    assert!(
+        has("42") && has("84"),
+        "mesh orders not labelled: {texts:?}"
+    );
+    let sideband = (1..=6).any(|n| {
+        ["42", "84", "126"]
+            .iter()
+            .any(|m| has(&format!("{m}+{n}")) || has(&format!("{m}-{n}")))
+    });
+    assert!(sideband, "no sideband labelled: {texts:?}");
+    assert!(
+        svg.contains("1200 → 2400 rpm"),
+        "speed range not in the title"
+    );
+    let e = fails(&[
+        "plot", "spectrum", "--order", &i.runup, "--fmax", "100", "--out", "x.png",
+    ]);
+    assert!(e.contains("--fmax"), "{e}");
+}
+
+/// `plot spectrogram` of a run-up: a colour map with its dB scale and the mesh frequency
+/// from the run's speed; impossible windows are refused.
+#[test]
+fn plot_spectrogram_of_a_run_up() {
+    let i = inputs();
+    let out = i.dir.join("sg");
+    run(&[
+        "plot",
+        "spectrogram",
+        &i.runup,
+        "--window-s",
+        "0.02",
+        "--overlap",
+        "0.75",
+        "--fmax",
+        "8000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    check_both(&out, "Spectrogram of DTE");
+    let svg = std::fs::read_to_string(out.with_extension("svg")).unwrap();
+    for t in [
+        "mesh frequency f_m = 42 n(t) / 60",
+        "dB re 1 µm",
+        "time (s)",
+        "frequency (Hz)",
+    ] {
+        assert!(svg.contains(t), "{t}");
+    }
+    no_temporaries(&i.dir, &["sg"]);
+    let e = fails(&[
+        "plot",
+        "spectrogram",
+        &i.runup,
+        "--overlap",
+        "1",
+        "--out",
+        "x.png",
+    ]);
+    assert!(e.contains("--overlap 1") && e.contains("0.95"), "{e}");
+    let e = fails(&[
+        "plot",
+        "spectrogram",
+        &i.runup,
+        "--window-s",
+        "5",
+        "--out",
+        "x.png",
+    ]);
+    assert!(e.contains("window") && e.contains("samples"), "{e}");
 }
 
 #[test]

@@ -32,10 +32,7 @@ fn chart() -> LineChart {
             Series::line("points", vec![1.0, 2.0, 3.0], vec![1.5, 2.5, 2.0])
                 .with_style(SeriesStyle::LinePoints),
         ],
-        markers: vec![Marker {
-            x: 2.5,
-            label: "marker label".into(),
-        }],
+        markers: vec![Marker::line(2.5, "marker label")],
         ..Default::default()
     }
 }

@@ -21,6 +21,10 @@ pub enum Command {
     Film(FilmArgs),
     /// RMS and kurtosis of dte, z_p, x_p against crack severity from a sweep table (figure 9).
     Indicators(IndicatorsArgs),
+    /// Short-time spectrum of a simulate output (time against frequency, colour = amplitude
+    /// in dB) with the instantaneous mesh frequency from the run's speed drawn over it; for
+    /// run-ups and coast-downs (`simulate --profile`).
+    Spectrogram(SpectrogramArgs),
     /// Surrogate vs coupled run: a check-mode file (groups surrogate/, coupled/) or two
     /// simulate outputs, with their difference.
     Overlay(OverlayArgs),
@@ -35,6 +39,32 @@ pub struct OutArgs {
     /// Figure title (default: generated from the data).
     #[arg(long)]
     title: Option<String>,
+    /// Width in pixels (default: the figure's own, times --dpi / 100).
+    #[arg(long, value_name = "PX")]
+    width: Option<u32>,
+    /// Height in pixels (default: the figure's own, times --dpi / 100).
+    #[arg(long, value_name = "PX")]
+    height: Option<u32>,
+    /// Resolution: text and lines scale with dpi / 100 (default 100).
+    #[arg(long, value_name = "N")]
+    dpi: Option<f64>,
+}
+
+impl OutArgs {
+    /// Refuse a size or resolution outside the allowed ranges, naming option, value and range.
+    fn check(&self) -> Result<()> {
+        let (lo, hi) = plot::SIZE_RANGE_PX;
+        for (name, v) in [("--width", self.width), ("--height", self.height)] {
+            if let Some(v) = v.filter(|v| !(lo..=hi).contains(v)) {
+                bail!("{name} {v}: must be between {lo} and {hi} pixels");
+            }
+        }
+        let (lo, hi) = plot::DPI_RANGE;
+        if let Some(d) = self.dpi.filter(|d| !(*d >= lo && *d <= hi)) {
+            bail!("--dpi {d}: must be between {lo} and {hi}");
+        }
+        Ok(())
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -74,8 +104,48 @@ pub struct SpectrumArgs {
     #[arg(long)]
     log: bool,
     /// Also mark the natural frequencies of the linearised model (modes that deflect the mesh).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "order")]
     modes: bool,
+    /// Order spectrum (order tracking): resampled to the shaft angle, x axis in orders, mesh
+    /// orders (42, 84, ...) marked and the largest sidebands (42 +- n) labelled.
+    #[arg(long, conflicts_with_all = ["fmin", "fmax"])]
+    order: bool,
+    /// Samples per revolution of the order resampling.
+    #[arg(long, value_name = "N", default_value_t = 4096, requires = "order")]
+    samples_per_rev: usize,
+    /// Lowest order shown (with --order).
+    #[arg(long, value_name = "ORDER", default_value_t = 0.0, requires = "order")]
+    min_order: f64,
+    /// Highest order shown (with --order; default 4.5 mesh orders).
+    #[arg(long, value_name = "ORDER", requires = "order")]
+    max_order: Option<f64>,
+    /// Sideband peaks labelled (with --order).
+    #[arg(long, value_name = "N", default_value_t = 8, requires = "order")]
+    sidebands: usize,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+#[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SpectrogramArgs {
+    /// Output of `tribogear simulate --out` (e.g. with --profile).
+    file: PathBuf,
+    /// Signal (scalar): dte, z_p, x_p, z_g, x_g, mesh_force, ...
+    #[arg(long, default_value = "dte")]
+    signal: String,
+    /// Window length (s).
+    #[arg(long, value_name = "S", default_value_t = 0.025)]
+    window_s: f64,
+    /// Overlap of consecutive windows, 0 to 0.95.
+    #[arg(long, value_name = "X", default_value_t = 0.5)]
+    overlap: f64,
+    /// Highest frequency shown (Hz; default 4.5 times the highest mesh frequency).
+    #[arg(long, value_name = "HZ")]
+    fmax: Option<f64>,
+    /// Colour range below the largest amplitude (dB).
+    #[arg(long, value_name = "DB", default_value_t = 60.0)]
+    range_db: f64,
     #[command(flatten)]
     out: OutArgs,
 }
@@ -165,6 +235,7 @@ fn inputs_and_out(c: &Command) -> (Vec<PathBuf>, &Path) {
     match c {
         Command::Timeseries(a) => (a.files.clone(), &a.out.out),
         Command::Spectrum(a) => (vec![a.file.clone()], &a.out.out),
+        Command::Spectrogram(a) => (vec![a.file.clone()], &a.out.out),
         Command::Stiffness(a) => (
             a.config.config.iter().chain(&a.runs).cloned().collect(),
             &a.out.out,
@@ -183,9 +254,23 @@ fn inputs_and_out(c: &Command) -> (Vec<PathBuf>, &Path) {
     }
 }
 
+/// The size options of a plot command.
+fn out_args(c: &Command) -> &OutArgs {
+    match c {
+        Command::Timeseries(a) => &a.out,
+        Command::Spectrum(a) => &a.out,
+        Command::Spectrogram(a) => &a.out,
+        Command::Stiffness(a) => &a.out,
+        Command::Film(a) => &a.out,
+        Command::Indicators(a) => &a.out,
+        Command::Overlay(a) => &a.out,
+    }
+}
+
 /// Refuse numbers that would plot nothing or nonsense (zero, negative, NaN windows).
 fn check_numbers(c: &Command) -> Result<()> {
     use super::positive;
+    out_args(c).check()?;
     match c {
         Command::Timeseries(TimeseriesArgs { revolutions, .. })
         | Command::Overlay(OverlayArgs { revolutions, .. }) => {
@@ -200,6 +285,22 @@ fn check_numbers(c: &Command) -> Result<()> {
             if let Some(f) = a.fmax {
                 positive("--fmax", f)?;
             }
+            if !(a.min_order.is_finite() && a.min_order >= 0.0) {
+                bail!("--min-order {}: must be a finite number >= 0", a.min_order);
+            }
+            if let Some(o) = a.max_order {
+                positive("--max-order", o)?;
+            }
+        }
+        Command::Spectrogram(a) => {
+            positive("--window-s", a.window_s)?;
+            if !(a.overlap >= 0.0 && a.overlap <= 0.95) {
+                bail!("--overlap {}: must be between 0 and 0.95", a.overlap);
+            }
+            if let Some(f) = a.fmax {
+                positive("--fmax", f)?;
+            }
+            positive("--range-db", a.range_db)?;
         }
         Command::Stiffness(a) => {
             positive("--cycles", a.cycles)?;
@@ -222,6 +323,10 @@ pub fn run(c: Command) -> Result<()> {
     for (p, _) in plot::outputs_for(out)? {
         super::refuse_input_as_output("--out", &p, &inputs)?;
     }
+    let (width, height, dpi) = {
+        let o = out_args(&c);
+        (o.width, o.height, o.dpi)
+    };
     let (fig, out) = match c {
         Command::Timeseries(a) => {
             let recs = a
@@ -237,6 +342,37 @@ pub fn run(c: Command) -> Result<()> {
                     a.revolutions,
                     a.out.title.as_deref(),
                 )?,
+                a.out.out,
+            )
+        }
+        Command::Spectrum(a) if a.order => {
+            let rec = read_record(&a.file, "")?;
+            let opts = figures::OrderOptions {
+                samples_per_rev: a.samples_per_rev,
+                min_order: a.min_order,
+                max_order: a.max_order,
+                log: a.log,
+                sidebands: a.sidebands,
+                title: a.out.title.clone(),
+            };
+            (
+                figures::order_spectrum(&rec, &a.signal, &opts)
+                    .with_context(|| format!("order spectrum of {}", a.file.display()))?,
+                a.out.out,
+            )
+        }
+        Command::Spectrogram(a) => {
+            let rec = read_record(&a.file, "")?;
+            let opts = figures::SpectrogramOptions {
+                window_s: a.window_s,
+                overlap: a.overlap,
+                fmax_hz: a.fmax,
+                range_db: a.range_db,
+                title: a.out.title.clone(),
+            };
+            (
+                figures::spectrogram(&rec, &a.signal, &opts)
+                    .with_context(|| format!("spectrogram of {}", a.file.display()))?,
                 a.out.out,
             )
         }
@@ -384,6 +520,7 @@ pub fn run(c: Command) -> Result<()> {
             )
         }
     };
+    let fig = fig.sized(width, height, dpi);
     for p in plot::figure(&fig, &out)? {
         println!("wrote {}", p.display());
     }

@@ -93,7 +93,8 @@ pub fn run(a: Args) -> Result<()> {
     fig(
         out,
         "fig4b_mesh_stiffness",
-        figures::mesh_stiffness(&cfg, &stiff_cracks, Some(4.0), 64, None),
+        figures::mesh_stiffness(&cfg, &stiff_cracks, Some(4.0), 64, None)
+            .map(|f| f.lettered(&["(b)"])),
     )?;
 
     // figures 6-8: the three models at the worst crack, and TDC over the cracks for figure 5
@@ -129,38 +130,38 @@ pub fn run(a: Args) -> Result<()> {
             &labels,
             4.0,
             Some(&format!(
-                "Mesh stiffness under the dynamic tooth force, crack {:.0} %, {:.0} rpm",
+                "Mesh stiffness under the dynamic tooth force, crack {:.0} %, {:.0} rpm, {:.0} N m",
                 100.0 * worst,
-                cfg.operating.pinion_speed_rpm
+                cfg.operating.pinion_speed_rpm,
+                cfg.operating.pinion_torque_n_m
             )),
         ),
     )?;
-    for sig in ["dte", "z_p", "x_p"] {
+    for (sig, letter) in [("dte", "(a)"), ("z_p", "(b)"), ("x_p", "(c)")] {
         fig(
             out,
             &format!("fig6_timeseries_{sig}"),
-            figures::timeseries(&records[1..], &labels[1..], sig, Some(2.0), None),
+            figures::timeseries(&records[1..], &labels[1..], sig, Some(2.0), None)
+                .map(|f| f.lettered(&[letter])),
         )?;
     }
-    for ((r, name), nat) in records
+    for (((r, name), nat), letter) in records
         .iter()
         .zip(["traditional", "ddc", "tdc"])
         .zip(&naturals)
+        .zip(["(a)", "(b)", "(c)"])
     {
         let opts = figures::SpectrumOptions {
             fmin_hz: 0.0,
             fmax_hz: Some(4.0 * f_mesh.max(PAPER_CLUSTER_BAND_HZ.1 / 4.0)),
             log: true,
             natural_hz: nat.clone(),
-            title: Some(format!(
-                "DTE spectrum, {}, crack {worst}",
-                name.to_uppercase()
-            )),
+            title: None,
         };
         fig(
             out,
             &format!("fig7_spectrum_{name}"),
-            figures::spectrum(r, "dte", &opts),
+            figures::spectrum(r, "dte", &opts).map(|f| f.lettered(&[letter])),
         )?;
     }
     let tdc_spec = {
@@ -177,9 +178,10 @@ pub fn run(a: Args) -> Result<()> {
             log: false,
             natural_hz: natural.clone(),
             title: Some(format!(
-                "DTE spectrum {:.1}-{:.1} kHz, TDC, crack {worst}",
+                "DTE spectrum {:.1}-{:.1} kHz: {}",
                 band.0 / 1e3,
-                band.1 / 1e3
+                band.1 / 1e3,
+                records[2].case_label()
             )),
         };
         fig(
@@ -220,7 +222,15 @@ pub fn run(a: Args) -> Result<()> {
     let rows = run_cases(&cfg, Some(&map), &report::sweep_cases(&cfg, &cracks), None)?;
     let csv = sweep::to_csv(&rows);
     tribogear::io::write_atomic(&out.join("data").join("sweep.csv"), csv.as_bytes())?;
-    fig(out, "fig9_indicators", figures::indicators(&rows, None))?;
+    let fig9_title = format!(
+        "Condition indicators against crack severity, {:.0} rpm, {:.0} N m",
+        cfg.operating.pinion_speed_rpm, cfg.operating.pinion_torque_n_m
+    );
+    fig(
+        out,
+        "fig9_indicators",
+        figures::indicators(&rows, Some(&fig9_title)),
+    )?;
 
     // check mode on the worst case
     let check_summary = if a.check_cycles > 0.0 {

@@ -64,10 +64,56 @@ fn window(rec: &SimRecord, revolutions: Option<f64>) -> usize {
     }
 }
 
+/// What the records share, for a title: "crack 70 %, 2400 rpm, 500 N m" when crack and
+/// operating point agree ("" when they differ).
+fn shared_case(records: &[&SimRecord]) -> String {
+    let first = records[0];
+    let same = records.iter().all(|r| {
+        (r.crack == first.crack || (r.crack.is_nan() && first.crack.is_nan()))
+            && r.operating_label() == first.operating_label()
+    });
+    if !same {
+        return String::new();
+    }
+    let crack = first
+        .crack
+        .is_finite()
+        .then(|| format!("crack {:.0} %", 100.0 * first.crack));
+    let op = Some(first.operating_label()).filter(|o| !o.is_empty());
+    [crack, op]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Line widths of `n` curves over each other: the first widest and drawn first, the last
+/// thinnest on top, so that none hides another.
+fn layered_width(i: usize, n: usize) -> f64 {
+    if n < 2 {
+        1.0
+    } else {
+        2.2 - 1.2 * i as f64 / (n - 1) as f64
+    }
+}
+
+/// Vertical markers where the cracked tooth enters the mesh in `rec` (time axis in ms from
+/// `t0`, up to `t_end`); none when the record cannot say (no stored configuration or `s`).
+fn crack_markers(rec: &SimRecord, t0: f64, t_end: f64) -> Vec<Marker> {
+    rec.crack_entries_s()
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|&t| t <= t_end)
+        .map(|t| Marker::line((t - t0) * 1e3, "crack enters"))
+        .collect()
+}
+
 /// Time series of `signal` for one or more records over each other (figure 6): time in ms
-/// from the start of the record, `revolutions` first revolutions (all if `None`).
-/// `labels[i]` names record i (its model and crack if missing or empty). Signals stored per
-/// tooth-pair slot (`[n, 2]`, e.g. h_c) give one curve per slot.
+/// from the start of the record, `revolutions` first revolutions (all if `None`), the entries
+/// of the cracked tooth into the mesh marked. `labels[i]` names record i (its model and crack
+/// if missing or empty). Signals stored per tooth-pair slot (`[n, 2]`, e.g. h_c) give one
+/// curve per slot. Two records on one time grid: [`overlay`] (both curves and their
+/// difference).
 pub fn timeseries(
     records: &[SimRecord],
     labels: &[String],
@@ -78,8 +124,37 @@ pub fn timeseries(
     if records.is_empty() {
         return Err(PlotError::Data("no records to plot".into()));
     }
+    // the default legend names what differs: the model alone when crack and operating point
+    // are shared (the title names those)
+    let shared = shared_case(&records.iter().collect::<Vec<_>>());
+    let label_of = |i: usize| {
+        labels
+            .get(i)
+            .filter(|l| !l.is_empty())
+            .cloned()
+            .unwrap_or_else(|| {
+                let r = &records[i];
+                if shared.is_empty() || r.model.is_empty() {
+                    r.default_label()
+                } else {
+                    r.model.to_uppercase()
+                }
+            })
+    };
+    if records.len() == 2 {
+        let (la, lb) = (label_of(0), label_of(1));
+        return overlay(
+            &records[0],
+            &records[1],
+            [&la, &lb],
+            signal,
+            revolutions,
+            title,
+        );
+    }
     let mut series = Vec::new();
     let mut unit = String::new();
+    let mut markers = Vec::new();
     for (i, rec) in records.iter().enumerate() {
         let sig = rec.signal(signal)?;
         let (f, u) = display_units(signal, &sig.units);
@@ -87,11 +162,10 @@ pub fn timeseries(
         let n = window(rec, revolutions);
         let t0 = rec.t[0];
         let t: Vec<f64> = rec.t[..n].iter().map(|v| (v - t0) * 1e3).collect();
-        let label = labels
-            .get(i)
-            .filter(|l| !l.is_empty())
-            .cloned()
-            .unwrap_or_else(|| rec.default_label());
+        if i == 0 {
+            markers = crack_markers(rec, t0, rec.t[n - 1]);
+        }
+        let label = label_of(i);
         for c in 0..sig.columns() {
             let y: Vec<f64> = rec.column_masked(signal, c)?[..n]
                 .iter()
@@ -107,22 +181,26 @@ pub fn timeseries(
             } else {
                 l
             };
-            series.push(Series::line(l, t.clone(), y));
+            series.push(Series::line(l, t.clone(), y).with_width(layered_width(i, records.len())));
         }
     }
     let name = signal_name(signal);
     let title = title.map(str::to_string).unwrap_or_else(|| {
         if records.len() == 1 {
-            format!("{name}: {}", records[0].default_label())
+            format!("{name}: {}", records[0].case_label())
         } else {
-            format!("{name} in the time domain")
+            if shared.is_empty() {
+                format!("{name} in the time domain")
+            } else {
+                format!("{name} in the time domain, {shared}")
+            }
         }
     });
     let chart = LineChart {
-        title: String::new(),
         x_label: "time (ms)".into(),
         y_label: axis(&name, &unit),
         series,
+        markers,
         ..Default::default()
     };
     Ok(Figure::grid(title, vec![chart], 1))
@@ -217,40 +295,53 @@ pub fn spectrum(
         .map(|k| k as f64 * f_mesh)
         .take_while(|&v| v <= fmax)
         .filter(|&v| v >= fmin)
-        .map(|v| Marker {
-            x: v,
-            label: format!("{:.0}fm", v / f_mesh),
-        })
+        .map(|v| Marker::line(v, format!("{:.0}fm", v / f_mesh)))
         .collect();
     markers.extend(
         opts.natural_hz
             .iter()
             .filter(|&&v| v >= fmin && v <= fmax)
-            .map(|&v| Marker {
-                x: v,
-                label: format!("mode {v:.0} Hz"),
-            }),
+            .map(|&v| Marker::line(v, format!("mode {v:.0} Hz"))),
     );
-    let ymax = y.iter().cloned().fold(0.0, f64::max).max(1e-30);
     let name = signal_name(signal);
     let title = opts.title.clone().unwrap_or_else(|| {
         format!(
             "Spectrum of {name}: {} ({revs} rev., f_m = {f_mesh:.0} Hz)",
-            rec.default_label()
+            rec.case_label()
         )
     });
-    let chart = LineChart {
-        title: String::new(),
-        x_label: "frequency (Hz)".into(),
-        y_label: axis(&format!("{name} amplitude"), &unit),
+    let chart = amplitude_chart(
+        "frequency (Hz)",
+        axis(&format!("{name} amplitude"), &unit),
+        (x, y),
+        markers,
+        opts.log,
+        (fmin, fmax),
+    );
+    Ok(Figure::grid(title, vec![chart], 1))
+}
+
+/// One panel of a spectrum: amplitudes from zero on a linear axis with room for the marker
+/// labels on top (or a log axis), over the fixed `x_range`.
+fn amplitude_chart(
+    x_label: &str,
+    y_label: String,
+    (x, y): (Vec<f64>, Vec<f64>),
+    markers: Vec<Marker>,
+    log: bool,
+    x_range: (f64, f64),
+) -> LineChart {
+    let ymax = y.iter().cloned().fold(0.0, f64::max).max(1e-30);
+    LineChart {
+        x_label: x_label.into(),
+        y_label,
         series: vec![Series::line("", x, y)],
         markers,
-        log_y: opts.log,
-        x_range: Some((fmin, fmax)),
-        // amplitudes from zero on a linear axis, room for the marker labels on top
-        y_range: (!opts.log).then_some((0.0, 1.15 * ymax)),
-    };
-    Ok(Figure::grid(title, vec![chart], 1))
+        log_y: log,
+        x_range: Some(x_range),
+        y_range: (!log).then_some((0.0, 1.2 * ymax)),
+        ..Default::default()
+    }
 }
 
 /// Mesh stiffness of one crack severity against mesh cycles.
@@ -333,10 +424,7 @@ pub fn mesh_stiffness(
         x_label: "mesh cycles (cracked tooth enters at 0)".into(),
         y_label: "mesh stiffness (10⁸ N/m)".into(),
         series,
-        markers: vec![Marker {
-            x: 0.0,
-            label: "cracked tooth".into(),
-        }],
+        markers: vec![Marker::line(0.0, "cracked tooth")],
         ..Default::default()
     };
     Ok(Figure::grid(
@@ -452,13 +540,11 @@ pub fn mesh_stiffness_from_runs(
         ));
         ldf_series.push(Series::line(label.clone(), w.cycles, w.ldf_tooth0));
     }
-    let marker = vec![Marker {
-        x: 0.0,
-        label: "cracked tooth enters".into(),
-    }];
+    let marker = vec![Marker::line(0.0, "cracked tooth enters")];
     let panels = vec![
         LineChart {
-            title: "(b) total mesh stiffness under the dynamic tooth force".into(),
+            letter: "(b)".into(),
+            title: "total mesh stiffness under the dynamic tooth force".into(),
             x_label: "mesh cycles".into(),
             y_label: "k_m (10⁸ N/m)".into(),
             series: k_series,
@@ -628,18 +714,9 @@ pub fn film_curve_from_run(rec: &SimRecord) -> Result<FilmCurve, PlotError> {
 fn zone_markers(pair: &GearPair) -> Vec<Marker> {
     let (sa, se, pb) = (pair.s_start_m, pair.s_end_m, pair.base_pitch_m);
     let mut m = vec![
-        Marker {
-            x: (se - pb) * 1e3,
-            label: "DTC | STC".into(),
-        },
-        Marker {
-            x: (sa + pb) * 1e3,
-            label: "STC | DTC".into(),
-        },
-        Marker {
-            x: pair.s_pitch_m * 1e3,
-            label: "pitch".into(),
-        },
+        Marker::line((se - pb) * 1e3, "DTC | STC"),
+        Marker::line((sa + pb) * 1e3, "STC | DTC"),
+        Marker::line(pair.s_pitch_m * 1e3, "pitch"),
     ];
     m.retain(|v| v.x > sa * 1e3 && v.x < se * 1e3);
     m
@@ -687,7 +764,7 @@ pub fn film_figure(
             c.force_n.iter().map(|v| v * 1e-3).collect()
         }),
     ];
-    let mut fig = Figure::grid(title, panels, 1);
+    let mut fig = Figure::grid(title, panels, 1).lettered(&["(a)", "(b)", "(c)"]);
     fig.size = (1000, 1250);
     Ok(fig)
 }
@@ -702,12 +779,18 @@ pub fn film_from_map(
 ) -> Result<Figure, PlotError> {
     let curves = film_curves_from_map(cfg, map, cracks, load_fraction, 241)?;
     let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    let default_title = format!(
+        "Cracked tooth pair along the path of contact (map, static load sharing), {:.0} rpm, \
+         {:.0} N m",
+        cfg.operating.pinion_speed_rpm,
+        load_fraction * cfg.operating.pinion_torque_n_m
+    );
     film_figure(
         &curves,
         &pair,
         "minimum film h_min",
         &[],
-        title.unwrap_or("Cracked tooth pair along the path of contact (map, static load sharing)"),
+        title.unwrap_or(&default_title),
     )
 }
 
@@ -726,12 +809,18 @@ pub fn film_from_runs(
         .as_ref()
         .ok_or_else(|| PlotError::Data("no stored configuration".into()))?;
     let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
+    let r0 = &records[0];
+    let default_title = format!(
+        "Cracked tooth pair along the path of contact (dynamic runs), {}, {}",
+        r0.model.to_uppercase(),
+        r0.operating_label()
+    );
     film_figure(
         &curves,
         &pair,
         "central film h_c",
         labels,
-        title.unwrap_or("Cracked tooth pair along the path of contact (dynamic runs)"),
+        title.unwrap_or(&default_title),
     )
 }
 
@@ -762,7 +851,8 @@ pub fn indicators(rows: &[SweepRow], title: Option<&str>) -> Result<Figure, Plot
         .map(|(name, unit, get)| {
             let series = groups
                 .iter()
-                .map(|(model, speed)| {
+                .enumerate()
+                .map(|(gi, (model, speed))| {
                     let mut pts: Vec<(f64, f64)> = rows
                         .iter()
                         .filter(|r| &r.model == model && r.speed_rpm == *speed)
@@ -780,6 +870,7 @@ pub fn indicators(rows: &[SweepRow], title: Option<&str>) -> Result<Figure, Plot
                         pts.iter().map(|p| p.1).collect(),
                     )
                     .with_style(SeriesStyle::LinePoints)
+                    .with_width(layered_width(gi, groups.len()))
                 })
                 .collect();
             LineChart {
@@ -791,11 +882,16 @@ pub fn indicators(rows: &[SweepRow], title: Option<&str>) -> Result<Figure, Plot
             }
         })
         .collect();
-    Ok(Figure::grid(
-        title.unwrap_or("Condition indicators against crack severity"),
-        panels,
-        3,
-    ))
+    let default_title = if speeds_differ {
+        "Condition indicators against crack severity".to_string()
+    } else {
+        format!(
+            "Condition indicators against crack severity, {:.0} rpm",
+            groups[0].1
+        )
+    };
+    Ok(Figure::grid(title.unwrap_or(&default_title), panels, 3)
+        .lettered(&["(a)", "(b)", "(c)", "(d)", "(e)", "(f)"]))
 }
 
 /// Two runs of `signal` over each other (e.g. the check mode's surrogate and coupled runs),
@@ -829,15 +925,17 @@ pub fn overlay(
             } else {
                 labels[k].to_string()
             };
-            series.push(Series::line(l, t.clone(), y.clone()));
+            series.push(Series::line(l, t.clone(), y.clone()).with_width(layered_width(k, 2)));
         }
         cols.push((t, ys));
     }
+    let n = window(a, revolutions);
     let mut panels = vec![LineChart {
         title: String::new(),
         x_label: "time (ms)".into(),
         y_label: axis(&name, &unit),
         series,
+        markers: crack_markers(a, t0, a.t[n - 1]),
         ..Default::default()
     }];
     let same_grid = cols[0].0.len() == cols[1].0.len()
@@ -870,15 +968,291 @@ pub fn overlay(
             x_label: "time (ms)".into(),
             y_label: axis(&format!("Δ {name}"), &unit),
             series: diff,
+            markers: panels[0].markers.clone(),
             ..Default::default()
         });
     }
-    let title = title
-        .map(str::to_string)
-        .unwrap_or_else(|| format!("{name}: {} vs {}", labels[0], labels[1]));
+    let shared = shared_case(&[a, b]);
+    let title = title.map(str::to_string).unwrap_or_else(|| {
+        if shared.is_empty() {
+            format!("{name}: {} vs {}", labels[0], labels[1])
+        } else {
+            format!("{name}: {} vs {}, {shared}", labels[0], labels[1])
+        }
+    });
     let mut fig = Figure::grid(title, panels, 1);
     if fig.panels.len() == 2 {
         fig.size = (1000, 900);
     }
     Ok(fig)
+}
+
+/// The scalar signal `name` of `rec` (an error for a per-pair signal).
+fn scalar_signal<'a>(rec: &'a SimRecord, name: &str) -> Result<&'a super::Signal, PlotError> {
+    let sig = rec.signal(name)?;
+    if sig.columns() != 1 {
+        return Err(PlotError::Data(format!(
+            "signal `{name}` has {} columns; a spectrum needs a scalar signal",
+            sig.columns()
+        )));
+    }
+    Ok(sig)
+}
+
+/// Sidebands k Z_p +- n labelled by [`order_spectrum`] lie within this many orders of a mesh
+/// order (a cracked tooth's modulation; farther lines are shaft harmonics).
+pub const SIDEBAND_MAX_N: f64 = 6.0;
+
+/// Options of [`order_spectrum`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderOptions {
+    /// Samples per revolution of the angle resampling.
+    pub samples_per_rev: usize,
+    /// Lowest order shown.
+    pub min_order: f64,
+    /// Highest order shown; `None` = 4.5 mesh orders (or the resampling's Nyquist order).
+    pub max_order: Option<f64>,
+    /// Logarithmic amplitude axis.
+    pub log: bool,
+    /// Largest sideband peaks (k Z_p +- n) labelled.
+    pub sidebands: usize,
+    /// Figure title (default: signal and case).
+    pub title: Option<String>,
+}
+
+impl Default for OrderOptions {
+    fn default() -> Self {
+        Self {
+            samples_per_rev: 4096,
+            min_order: 0.0,
+            max_order: None,
+            log: false,
+            sidebands: 8,
+            title: None,
+        }
+    }
+}
+
+/// Order spectrum of a record's signal (order tracking, [`order_spectrum`](crate::analysis::spectrum::order_spectrum)
+/// on the record's shaft angle, [`SimRecord::shaft_angle`]): the x axis in orders, the mesh
+/// orders k Z_p marked and the largest sidebands k Z_p +- n labelled at their peaks.
+pub fn order_spectrum(
+    rec: &SimRecord,
+    signal: &str,
+    opts: &OrderOptions,
+) -> Result<Figure, PlotError> {
+    let sig = scalar_signal(rec, signal)?;
+    let (f, unit) = display_units(signal, &sig.units);
+    let min_spr = 8 * rec.teeth_pinion() as usize;
+    if opts.samples_per_rev < min_spr {
+        return Err(PlotError::Data(format!(
+            "{} samples per revolution: need at least {min_spr} (8 per mesh order period)",
+            opts.samples_per_rev
+        )));
+    }
+    let (s, revs) = crate::analysis::spectrum::order_spectrum(
+        &rec.shaft_angle(),
+        &sig.data,
+        opts.samples_per_rev,
+    )
+    .map_err(|e| PlotError::Data(format!("{}: {e}", rec.source)))?;
+    let z = rec.teeth_pinion() as f64;
+    let nyquist = opts.samples_per_rev as f64 / 2.0;
+    let omax = opts.max_order.unwrap_or(4.5 * z).min(nyquist);
+    let omin = opts.min_order.max(0.0);
+    if omax <= omin {
+        return Err(PlotError::Data(format!(
+            "empty order range [{omin}, {omax}]"
+        )));
+    }
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for (o, a) in s.freq_hz.iter().zip(&s.amplitude) {
+        if *o >= omin && *o <= omax && *o > 0.0 {
+            x.push(*o);
+            y.push(a * f);
+        }
+    }
+    let mut markers: Vec<Marker> = (1..)
+        .map(|k| k as f64 * z)
+        .take_while(|&o| o <= omax)
+        .filter(|&o| o >= omin)
+        .map(|o| Marker::line(o, format!("{o:.0}")))
+        .collect();
+    // sidebands: the largest peaks within a quarter order of k Z_p + n, n != 0
+    let mut side: Vec<(f64, f64, String)> =
+        crate::analysis::spectrum::peaks(&s, 1.0, z as u32, &[], 200, 1e-3, 0.0)
+            .into_iter()
+            .filter(|p| p.freq_hz >= omin && p.freq_hz <= omax)
+            .filter_map(|p| {
+                let total = p.freq_hz.round();
+                let k = (total / z).round();
+                let n = total - k * z;
+                let near = (p.freq_hz - total).abs() <= 0.25 && n.abs() <= SIDEBAND_MAX_N;
+                (near && k >= 1.0 && n != 0.0).then(|| {
+                    let sign = if n > 0.0 { '+' } else { '-' };
+                    (
+                        p.freq_hz,
+                        p.amplitude * f,
+                        format!("{:.0}{sign}{:.0}", k * z, n.abs()),
+                    )
+                })
+            })
+            .collect();
+    side.sort_by(|a, b| b.1.total_cmp(&a.1));
+    side.truncate(opts.sidebands);
+    markers.extend(side.into_iter().map(|(o, a, l)| Marker {
+        x: o,
+        label: l,
+        at_y: Some(a),
+    }));
+    let name = signal_name(signal);
+    let title = opts.title.clone().unwrap_or_else(|| {
+        format!(
+            "Order spectrum of {name}: {} ({revs} rev., mesh order {z:.0})",
+            rec.case_label()
+        )
+    });
+    let chart = amplitude_chart(
+        "order (events per pinion revolution)",
+        axis(&format!("{name} amplitude"), &unit),
+        (x, y),
+        markers,
+        opts.log,
+        (omin, omax),
+    );
+    Ok(Figure::grid(title, vec![chart], 1))
+}
+
+/// Options of [`spectrogram`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectrogramOptions {
+    /// Window length (s).
+    pub window_s: f64,
+    /// Overlap of consecutive windows, in [0, 1).
+    pub overlap: f64,
+    /// Highest frequency shown (Hz); `None` = 4.5 times the highest mesh frequency.
+    pub fmax_hz: Option<f64>,
+    /// Colour range below the largest amplitude (dB).
+    pub range_db: f64,
+    /// Figure title (default: signal and case).
+    pub title: Option<String>,
+}
+
+impl Default for SpectrogramOptions {
+    fn default() -> Self {
+        Self {
+            window_s: 0.025,
+            overlap: 0.5,
+            fmax_hz: None,
+            range_db: 60.0,
+            title: None,
+        }
+    }
+}
+
+/// Short-time spectrum of a record's signal (time against frequency, colour = amplitude in dB
+/// re 1 display unit, [`stft`](super::stft)) with the instantaneous mesh frequency
+/// Z_p n(t) / 60 from the run's `speed` (constant-speed runs: its speed) and its 2nd and 3rd
+/// harmonics drawn over it (dashed, so that the ridge under them stays visible).
+pub fn spectrogram(
+    rec: &SimRecord,
+    signal: &str,
+    opts: &SpectrogramOptions,
+) -> Result<Figure, PlotError> {
+    let sig = scalar_signal(rec, signal)?;
+    let (f, unit) = display_units(signal, &sig.units);
+    let fs = 1.0 / rec.dt_s;
+    if !(opts.window_s > 0.0 && opts.overlap >= 0.0 && opts.overlap < 1.0) {
+        return Err(PlotError::Data(format!(
+            "window {} s, overlap {}: need a window > 0 and an overlap in [0, 1)",
+            opts.window_s, opts.overlap
+        )));
+    }
+    let n_win = (opts.window_s * fs).round() as usize;
+    let hop = ((n_win as f64 * (1.0 - opts.overlap)).round() as usize).max(1);
+    let st = super::stft(&sig.data, fs, n_win, hop, n_win.next_power_of_two())?;
+    let z = rec.teeth_pinion() as f64;
+    let speed: Vec<f64> = match rec.signals.get("speed") {
+        Some(v) if v.columns() == 1 => v.data.clone(),
+        _ => vec![rec.speed_rpm; rec.t.len()],
+    };
+    let f_mesh: Vec<f64> = speed.iter().map(|n| z * n / 60.0).collect();
+    let top_mesh = f_mesh.iter().cloned().fold(0.0, f64::max);
+    let fmax = opts.fmax_hz.unwrap_or(4.5 * top_mesh).min(0.5 * fs);
+    let df = fs / (2 * (st.bins() - 1)) as f64;
+    let shown = ((fmax / df).floor() as usize + 1).min(st.bins());
+    // at most ~240 rows: the largest amplitude of each group of bins
+    let pool = shown.div_ceil(240).max(1);
+    let rows = shown.div_ceil(pool);
+    let db = |a: f64| 20.0 * (a * f).max(1e-300).log10();
+    let mut values = Vec::with_capacity(st.t_s.len() * rows);
+    for i in 0..st.t_s.len() {
+        let fr = st.frame(i);
+        for j in 0..rows {
+            let (a, b) = (j * pool, ((j + 1) * pool).min(shown));
+            values.push(db(fr[a..b].iter().cloned().fold(0.0, f64::max)));
+        }
+    }
+    let top = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let t0 = rec.t[0];
+    let half = 0.5 * hop as f64 / fs;
+    let mut x_edges: Vec<f64> = st.t_s.iter().map(|t| t0 + t - half).collect();
+    x_edges.push(t0 + st.t_s[st.t_s.len() - 1] + half);
+    let y_edges: Vec<f64> = (0..=rows)
+        .map(|j| ((j * pool) as f64 - 0.5).max(0.0) * df)
+        .collect();
+    let (xa, xb) = (x_edges[0], x_edges[x_edges.len() - 1]);
+    let series = (1..=3)
+        .filter(|&k| k == 1 || k as f64 * top_mesh <= fmax)
+        .map(|k| {
+            let label = if k == 1 {
+                format!("mesh frequency f_m = {z:.0} n(t) / 60")
+            } else {
+                format!("{k} f_m")
+            };
+            let (t, y): (Vec<f64>, Vec<f64>) = rec
+                .t
+                .iter()
+                .zip(&f_mesh)
+                .filter(|(t, _)| **t >= xa && **t <= xb)
+                .map(|(t, fm)| (*t, k as f64 * fm))
+                .unzip();
+            Series::line(label, t, y)
+                .with_style(SeriesStyle::Dashed)
+                .with_color(if k == 1 {
+                    (255, 40, 40)
+                } else {
+                    (255, 150, 150)
+                })
+                .with_width(1.5)
+        })
+        .collect();
+    let name = signal_name(signal);
+    let title = opts.title.clone().unwrap_or_else(|| {
+        format!(
+            "Spectrogram of {name}: {} (window {:.0} ms, {:.0} % overlap)",
+            rec.case_label(),
+            1e3 * n_win as f64 / fs,
+            100.0 * opts.overlap
+        )
+    });
+    let chart = LineChart {
+        x_label: "time (s)".into(),
+        y_label: "frequency (Hz)".into(),
+        series,
+        x_range: Some((xa, xb)),
+        y_range: Some((0.0, fmax)),
+        heatmap: Some(super::Heatmap {
+            x_edges,
+            y_edges,
+            values,
+            range: (top - opts.range_db, top),
+            label: format!(
+                "{name} amplitude (dB re 1 {})",
+                if unit.is_empty() { "unit" } else { &unit }
+            ),
+        }),
+        ..Default::default()
+    };
+    Ok(Figure::grid(title, vec![chart], 1))
 }

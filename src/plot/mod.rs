@@ -16,7 +16,7 @@ pub mod data;
 pub mod figures;
 mod render;
 
-pub use data::{Signal, SimRecord};
+pub use data::{stft, Signal, SimRecord, Stft};
 pub use render::{figure, line_chart, outputs_for, render_as, Format};
 
 use std::path::PathBuf;
@@ -83,6 +83,10 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Drawing style.
     pub style: SeriesStyle,
+    /// Line width relative to the default (0 = default).
+    pub width: f64,
+    /// Colour (RGB) instead of the palette's.
+    pub color: Option<(u8, u8, u8)>,
 }
 
 impl Series {
@@ -93,6 +97,8 @@ impl Series {
             x,
             y,
             style: SeriesStyle::Line,
+            width: 0.0,
+            color: None,
         }
     }
 
@@ -101,20 +107,65 @@ impl Series {
         self.style = style;
         self
     }
+
+    /// The same series with a line `width` relative to the default.
+    pub fn with_width(mut self, width: f64) -> Self {
+        self.width = width;
+        self
+    }
+
+    /// The same series in colour `rgb`.
+    pub fn with_color(mut self, rgb: (u8, u8, u8)) -> Self {
+        self.color = Some(rgb);
+        self
+    }
 }
 
-/// A vertical line across a panel at `x`, with an optional label at its top.
+/// A vertical line across a panel at `x` with an optional label at its top (labels are kept
+/// inside the axes and staggered so that they neither overlap nor leave the panel); or, with
+/// `at_y`, a label over the data point (x, y) (e.g. a sideband peak) and no line.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Marker {
     /// Position (plot units of the x axis).
     pub x: f64,
     /// Label ("" = none).
     pub label: String,
+    /// Label a point at this ordinate instead of drawing a line.
+    pub at_y: Option<f64>,
+}
+
+impl Marker {
+    /// A vertical line at `x` labelled `label`.
+    pub fn line(x: f64, label: impl Into<String>) -> Self {
+        Self {
+            x,
+            label: label.into(),
+            at_y: None,
+        }
+    }
+}
+
+/// A colour map over a panel's axes (e.g. a spectrogram): cell (i, j) spans
+/// `x_edges[i]..x_edges[i + 1]` by `y_edges[j]..y_edges[j + 1]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Heatmap {
+    /// Cell edges along x (plot units), increasing; one more than the cells.
+    pub x_edges: Vec<f64>,
+    /// Cell edges along y (plot units), increasing; one more than the cells.
+    pub y_edges: Vec<f64>,
+    /// Values, row-major by x: `values[i * ny + j]`; non-finite cells are left blank.
+    pub values: Vec<f64>,
+    /// Values mapped to the ends of the colour scale (lower values are clamped).
+    pub range: (f64, f64),
+    /// Colour-bar label with its unit.
+    pub label: String,
 }
 
 /// One panel: axes, curves and markers.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LineChart {
+    /// Panel letter as the paper prints it, e.g. "(b)" ("" = none), at the top left.
+    pub letter: String,
     /// Panel caption.
     pub title: String,
     /// x-axis description with its unit, e.g. "time (ms)".
@@ -131,6 +182,8 @@ pub struct LineChart {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range; `None` = the data's with a 5 % margin.
     pub y_range: Option<(f64, f64)>,
+    /// A colour map under the curves (spectrogram), with its colour bar at the right.
+    pub heatmap: Option<Heatmap>,
 }
 
 /// A grid of panels under one title.
@@ -144,6 +197,9 @@ pub struct Figure {
     pub columns: usize,
     /// Size in pixels (PNG) / user units (SVG).
     pub size: (u32, u32),
+    /// Scale of text, line widths and margins (dots per inch / 100): a figure twice as large
+    /// at scale 2 looks the same, with finer detail.
+    pub scale: f64,
 }
 
 impl Figure {
@@ -161,6 +217,32 @@ impl Figure {
             panels,
             columns,
             size: (w, h),
+            scale: 1.0,
         }
     }
+
+    /// The same figure with panel letters ("(a)", ...) on its first panels, in order.
+    pub fn lettered(mut self, letters: &[&str]) -> Self {
+        for (p, l) in self.panels.iter_mut().zip(letters) {
+            p.letter = l.to_string();
+        }
+        self
+    }
+
+    /// Pixel size and resolution: `dpi` / 100 scales text and lines (default 100) and the
+    /// default size with them; `width`/`height` (pixels) override the size.
+    pub fn sized(mut self, width: Option<u32>, height: Option<u32>, dpi: Option<f64>) -> Self {
+        let scale = dpi.map_or(1.0, |d| d / 100.0);
+        self.scale = scale;
+        self.size = (
+            width.unwrap_or((self.size.0 as f64 * scale).round() as u32),
+            height.unwrap_or((self.size.1 as f64 * scale).round() as u32),
+        );
+        self
+    }
 }
+
+/// Allowed `--width`/`--height` (pixels) and `--dpi` of a figure.
+pub const SIZE_RANGE_PX: (u32, u32) = (200, 12_000);
+/// Allowed dots per inch (100 is the default look).
+pub const DPI_RANGE: (f64, f64) = (50.0, 600.0);
