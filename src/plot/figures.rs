@@ -409,14 +409,17 @@ pub fn mesh_stiffness(
         return Err(PlotError::Data("no crack severities given".into()));
     }
     let curves = mesh_stiffness_curves(cfg, cracks, cycles, samples_per_mesh)?;
+    let n = curves.len();
     let series = curves
         .into_iter()
-        .map(|c| {
+        .enumerate()
+        .map(|(i, c)| {
             Series::line(
                 format!("crack {:.0} %", 100.0 * c.crack),
                 c.cycles,
                 c.k_n_per_m.iter().map(|v| v * 1e-8).collect(),
             )
+            .with_width(layered_width(i, n))
         })
         .collect();
     let chart = LineChart {
@@ -531,14 +534,18 @@ pub fn mesh_stiffness_from_runs(
     }
     let mut k_series = Vec::new();
     let mut ldf_series = Vec::new();
-    for (rec, label) in recs.iter().zip(labels) {
+    for (i, (rec, label)) in recs.iter().zip(labels).enumerate() {
         let w = run_stiffness(rec, cycles)?;
-        k_series.push(Series::line(
-            label.clone(),
-            w.cycles.clone(),
-            w.k_mesh_n_per_m.iter().map(|v| v * 1e-8).collect(),
-        ));
-        ldf_series.push(Series::line(label.clone(), w.cycles, w.ldf_tooth0));
+        let width = layered_width(i, recs.len());
+        k_series.push(
+            Series::line(
+                label.clone(),
+                w.cycles.clone(),
+                w.k_mesh_n_per_m.iter().map(|v| v * 1e-8).collect(),
+            )
+            .with_width(width),
+        );
+        ldf_series.push(Series::line(label.clone(), w.cycles, w.ldf_tooth0).with_width(width));
     }
     let marker = vec![Marker::line(0.0, "cracked tooth enters")];
     let panels = vec![
@@ -750,7 +757,9 @@ pub fn film_figure(
         series: curves
             .iter()
             .enumerate()
-            .map(|(i, c)| Series::line(label(i, c), s_mm(c), f(c)))
+            .map(|(i, c)| {
+                Series::line(label(i, c), s_mm(c), f(c)).with_width(layered_width(i, curves.len()))
+            })
             .collect(),
         markers: zone_markers(pair),
         ..Default::default()

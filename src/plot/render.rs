@@ -216,7 +216,7 @@ fn draw_figure<DB: DrawingBackend>(
         while size > 10.0 * sc {
             let style = TextStyle::from((FONT, size).into_font());
             let (tw, _) = root.estimate_text_size(&fig.title, &style).map_err(be)?;
-            if (tw as f64) <= 0.96 * w as f64 {
+            if (tw as f64) <= 0.92 * w as f64 {
                 break;
             }
             size -= 1.0;
