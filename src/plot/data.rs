@@ -93,7 +93,8 @@ impl SimRecord {
             let Some(short) = name.strip_prefix(&prefix) else {
                 continue;
             };
-            if short.contains('/') || short == "t" {
+            // `t` and its coordinate copy `time` (docs/schema.md) are the time axis, not signals
+            if short.contains('/') || short == "t" || short == "time" {
                 continue;
             }
             let Ok((data, shape)) = r.dataset_f64(&name) else {
