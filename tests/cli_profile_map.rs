@@ -78,6 +78,28 @@ fn a_profile_outside_the_map_speeds_is_refused_naming_time_and_range() {
         "{err}"
     );
     assert!(!err.contains("building"), "no build started: {err}");
+    // the dry contact does not depend on speed: DDC runs the same profile on that map
+    let run = dir.path().join("ddc.h5");
+    let out = output(
+        dir.path(),
+        &[
+            "simulate",
+            "--config",
+            &cfg,
+            "--model",
+            "ddc",
+            "--profile",
+            &prof,
+            "--out",
+            run.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(run.exists());
 }
 
 #[test]

@@ -124,10 +124,12 @@ pub fn load_or_build_map(
         if maps.is_some() {
             bail!("map file {} does not exist", path.display());
         }
-        // a speed the map to be built would not hold: refuse now, not after the build
+        // a speed the map to be built would not hold (the lubricated model reads the speed
+        // axis; the dry contact runs at any speed): refuse now, not after the build
         let rpm = cfg.operating.pinion_speed_rpm;
         let speeds = &cfg.maps.speeds_rpm;
-        if !speeds.iter().any(|&v| v <= rpm) || !speeds.iter().any(|&v| v >= rpm) {
+        let off_axis = !speeds.iter().any(|&v| v <= rpm) || !speeds.iter().any(|&v| v >= rpm);
+        if cfg.simulation.model == tribogear::config::ContactModel::Tdc && off_axis {
             bail!(
                 "operating.pinion_speed_rpm = {rpm} rpm lies outside maps.speeds_rpm = {speeds:?} of the map {} that would be built for it (speed never clamps): add the speed to maps.speeds_rpm or run at a tabulated speed",
                 path.display()

@@ -231,19 +231,25 @@ pub fn load_profile(path: &Path) -> Result<std::sync::Arc<tribogear::dynamics::p
 
 /// Refuse a profile that leaves the config's map (its speed axis, its largest load) before
 /// any map is built or run; with `maps.clamp` a torque above the map is a warning on stderr.
-/// Returns the config to look the map up with: at the profile's first speed (the map's
-/// physics do not depend on the operating speed, so it is the same map).
+/// Only the lubricated model (tdc) reads the speed axis: the dry contact (ddc, traditional)
+/// does not depend on speed and runs at any. Returns the config to look the map up with: at
+/// the profile's first speed (the map's physics do not depend on the operating speed, so it
+/// is the same map).
 pub fn fit_profile(
     cfg: &Config,
     profile: &tribogear::dynamics::profile::Profile,
 ) -> Result<Config> {
     let pair = tribogear::geometry::GearPair::from_config(cfg)?;
-    let speeds = &cfg.maps.speeds_rpm;
-    let range = speeds
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
+    let range = if cfg.simulation.model == ContactModel::Tdc {
+        cfg.maps
+            .speeds_rpm
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            })
+    } else {
+        (0.0, f64::INFINITY)
+    };
     for w in profile.fit_map(
         range,
         cfg.maps.load_max_n,
