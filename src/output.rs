@@ -7,7 +7,7 @@ use crate::dynamics::case::Simulation;
 use crate::dynamics::coupled::CheckOutcome;
 use crate::dynamics::run::Record;
 use crate::io::h5::{H5Error, H5Writer};
-use crate::provenance::Provenance;
+use crate::provenance::{CsvHeader, Provenance};
 use serde::Serialize;
 use std::path::Path;
 
@@ -15,10 +15,13 @@ use std::path::Path;
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct Summary {
     /// Dynamic transmission error eps_d (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub dte: Indicators,
     /// Pinion line-of-action displacement (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub z_p: Indicators,
     /// Pinion off-line-of-action displacement (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub x_p: Indicators,
 }
 
@@ -253,13 +256,36 @@ pub fn write_check_h5(
     w.write_atomic(path)
 }
 
-/// CSV of the recorded window (one row per step).
-pub fn simulation_csv(sim: &Simulation) -> String {
+/// Columns of the run CSV with their units (docs/schema.md, "Run CSV").
+pub const SIMULATION_CSV_COLUMNS: [(&str, &str); 21] = [
+    ("t_s", "s"),
+    ("theta_p_rad", "rad"),
+    ("theta_g_rad", "rad"),
+    ("z_p_m", "m"),
+    ("z_g_m", "m"),
+    ("x_p_m", "m"),
+    ("x_g_m", "m"),
+    ("dte_m", "m"),
+    ("mesh_force_n", "N"),
+    ("tooth_force1_n", "N"),
+    ("tooth_force2_n", "N"),
+    ("mu1", "1"),
+    ("mu2", "1"),
+    ("h_c1_m", "m"),
+    ("h_c2_m", "m"),
+    ("s1_m", "m"),
+    ("s2_m", "m"),
+    ("k1_n_per_m", "N/m"),
+    ("k2_n_per_m", "N/m"),
+    ("ldf1", "1"),
+    ("ldf2", "1"),
+];
+
+/// CSV of the recorded window (one row per step) after the provenance `header`.
+pub fn simulation_csv(header: &CsvHeader, sim: &Simulation) -> String {
     use std::fmt::Write as _;
     let r = &sim.record;
-    let mut out = String::from(
-        "t_s,theta_p_rad,theta_g_rad,z_p_m,z_g_m,x_p_m,x_g_m,dte_m,mesh_force_n,tooth_force1_n,tooth_force2_n,mu1,mu2,h_c1_m,h_c2_m,s1_m,s2_m,k1_n_per_m,k2_n_per_m,ldf1,ldf2\n",
-    );
+    let mut out = header.render(&SIMULATION_CSV_COLUMNS);
     for i in 0..r.t.len() {
         let q = r.q[i];
         let _ = write!(out, "{:.9e}", r.t[i]);

@@ -112,10 +112,13 @@ pub struct RunIndicators {
     /// Crack severity.
     pub crack: f64,
     /// DTE (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub dte: Indicators,
     /// Pinion LOA displacement (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub z_p: Indicators,
     /// Pinion OLOA displacement (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub x_p: Indicators,
     /// Cracked tooth in its second double-contact zone: mean central film (m) and mean |mu|.
     pub second_dtc_film_m: f64,

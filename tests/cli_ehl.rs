@@ -50,11 +50,9 @@ fn pitch_point_at_the_default_load() {
     assert!(v["residual_p"].as_f64().unwrap() <= 1e-5 && v["residual_w"].as_f64().unwrap() <= 1e-5);
     assert!(v["wall_s"].as_f64().unwrap() < 1.0, "well under a second");
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert!(text.starts_with("x_m,p_pa,h_m,viscosity_pa_s"));
-    assert_eq!(
-        text.lines().count() - 1,
-        v["nodes"].as_u64().unwrap() as usize
-    );
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows[0], "x_m,p_pa,h_m,viscosity_pa_s");
+    assert_eq!(rows.len() - 1, v["nodes"].as_u64().unwrap() as usize);
 }
 
 #[test]

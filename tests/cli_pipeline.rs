@@ -121,7 +121,7 @@ fn simulate_checks(map: &Path, dir: &Path) {
         assert!(!tdc[k].is_null(), "missing {k}");
     }
     for sig in ["dte", "z_p", "x_p"] {
-        for k in ["rms", "kurtosis", "peak_to_peak", "mean"] {
+        for k in ["rms_m", "kurtosis", "peak_to_peak_m", "mean_m"] {
             assert!(tdc[sig][k].as_f64().unwrap().is_finite(), "{sig}.{k}");
         }
     }
@@ -133,7 +133,7 @@ fn simulate_checks(map: &Path, dir: &Path) {
     let (dte, shape) = r.dataset_f64("dte").unwrap();
     assert_eq!(shape, vec![steps]);
     let ind = tribogear::analysis::indicators::Indicators::of(&dte);
-    assert!((ind.rms - tdc["dte"]["rms"].as_f64().unwrap()).abs() <= 1e-12 * ind.rms);
+    assert!((ind.rms - tdc["dte"]["rms_m"].as_f64().unwrap()).abs() <= 1e-12 * ind.rms);
     assert_eq!(r.dataset_f64("tooth_force").unwrap().1, vec![steps, 2]);
     assert_eq!(r.units("h_c").unwrap(), "m");
     assert!(r
@@ -141,7 +141,11 @@ fn simulate_checks(map: &Path, dir: &Path) {
         .unwrap()
         .contains("[lubricant]"));
     assert_eq!(
-        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        std::fs::read_to_string(&csv)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .count(),
         steps + 1
     );
     // DDC on the same map: eq. 2 sign check, the film lowers the mean DTE (paper section 4,
@@ -150,8 +154,8 @@ fn simulate_checks(map: &Path, dir: &Path) {
         "simulate", "--config", TINY, "--maps", m, "--json", "--model", "ddc",
     ]);
     let (t, d) = (
-        tdc["dte"]["mean"].as_f64().unwrap(),
-        ddc["dte"]["mean"].as_f64().unwrap(),
+        tdc["dte"]["mean_m"].as_f64().unwrap(),
+        ddc["dte"]["mean_m"].as_f64().unwrap(),
     );
     assert!(t < d, "TDC mean DTE {t} not below DDC {d}");
     // a mismatched config is refused with the differing key named

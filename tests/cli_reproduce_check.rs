@@ -51,7 +51,7 @@ fn reproduce_writes_report_data_and_figures_and_check_reports_its_diff() {
             assert!(v[side][k].as_f64().unwrap() > 0.0, "{side}.{k}");
         }
         for sig in ["dte", "z_p", "x_p"] {
-            for k in ["rms", "kurtosis", "peak_to_peak", "mean"] {
+            for k in ["rms_m", "kurtosis", "peak_to_peak_m", "mean_m"] {
                 assert!(
                     v[side][sig][k].as_f64().unwrap().is_finite(),
                     "{side}.{sig}.{k}"
@@ -122,5 +122,14 @@ fn reproduce_writes_report_data_and_figures_and_check_reports_its_diff() {
     );
     assert!(s["check"]["speedup"].as_f64().unwrap() > 1000.0);
     let csv = std::fs::read_to_string(out.join("data/sweep.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 10);
+    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 10);
+    let keys: Vec<String> = tribogear::provenance::parse_csv_header(&csv)
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect();
+    assert_eq!(
+        keys,
+        tribogear::provenance::CSV_KEYS,
+        "data/sweep.csv header"
+    );
 }

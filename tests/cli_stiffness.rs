@@ -20,16 +20,19 @@ fn stiffness_json_and_csv_on_defaults() {
     assert_eq!(v["crack"].as_f64().unwrap(), 0.7);
     for key in ["healthy", "cracked"] {
         let (mean, min, max) = (
-            v[key]["mean"].as_f64().unwrap(),
-            v[key]["min"].as_f64().unwrap(),
-            v[key]["max"].as_f64().unwrap(),
+            v[key]["mean_n_per_m"].as_f64().unwrap(),
+            v[key]["min_n_per_m"].as_f64().unwrap(),
+            v[key]["max_n_per_m"].as_f64().unwrap(),
         );
         assert!(
             min < mean && mean < max && min > 1e8 && max < 2e9,
             "{key}: {min} {mean} {max}"
         );
     }
-    assert!(v["cracked"]["min"].as_f64().unwrap() < v["healthy"]["min"].as_f64().unwrap());
+    assert!(
+        v["cracked"]["min_n_per_m"].as_f64().unwrap()
+            < v["healthy"]["min_n_per_m"].as_f64().unwrap()
+    );
     assert!(v["single_pair_pitch_n_per_m"].as_f64().unwrap() > 1e8);
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
@@ -44,7 +47,7 @@ fn crack_zero_equals_healthy_summary() {
     let out = run(&["stiffness", "--json", "--crack", "0"]);
     let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     // every mesh cycle of a healthy pair is the same (up to the rounding of the sampled angles)
-    for stat in ["min", "max", "mean"] {
+    for stat in ["min_n_per_m", "max_n_per_m", "mean_n_per_m"] {
         let (c, h) = (
             v["cracked"][stat].as_f64().unwrap(),
             v["healthy"][stat].as_f64().unwrap(),

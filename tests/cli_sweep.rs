@@ -33,12 +33,12 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
         "model",
         "crack",
         "speed_rpm",
-        "dte_rms",
+        "dte_rms_m",
         "dte_kurtosis",
-        "dte_peak_to_peak",
-        "z_p_rms",
+        "dte_peak_to_peak_m",
+        "z_p_rms_m",
         "z_p_kurtosis",
-        "x_p_rms",
+        "x_p_rms_m",
         "x_p_kurtosis",
     ] {
         assert!(!rows[0][k].is_null(), "{k}");
@@ -50,7 +50,7 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
         "simulate", "--config", TINY, "--maps", m, "--model", "tdc", "--crack", "0.7", "--json",
     ]))
     .unwrap();
-    assert_eq!(r["dte_rms"], s["dte"]["rms"]);
+    assert_eq!(r["dte_rms_m"], s["dte"]["rms_m"]);
     assert_eq!(r["x_p_kurtosis"], s["x_p"]["kurtosis"]);
     // shards 1/2 and 2/2 merge into the same table
     let mut parts = Vec::new();

@@ -1,10 +1,10 @@
 //! Condition indicators of a sampled signal, eqs. 3-4 of the paper: RMS of the
 //! mean-removed signal and (non-excess) kurtosis, plus mean and peak-to-peak.
 
-use serde::Serialize;
-
-/// Indicators of one signal, computed on exactly the samples given.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Indicators of one signal, computed on exactly the samples given. Not serialisable by
+/// itself: the signal's unit belongs in the keys, so outputs serialise through
+/// [`serialize_m`] (the signals of the outputs are all lengths).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Indicators {
     /// RMS about the mean, eq. 3 (signal units).
     pub rms: f64,
@@ -49,6 +49,18 @@ impl Indicators {
             mean,
         }
     }
+}
+
+/// Serialise the indicators of a signal in metres with the unit in each key: `rms_m`,
+/// `kurtosis` (dimensionless), `peak_to_peak_m`, `mean_m` (for serde's `serialize_with`).
+pub fn serialize_m<S: serde::Serializer>(ind: &Indicators, s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeStruct;
+    let mut st = s.serialize_struct("Indicators", 4)?;
+    st.serialize_field("rms_m", &ind.rms)?;
+    st.serialize_field("kurtosis", &ind.kurtosis)?;
+    st.serialize_field("peak_to_peak_m", &ind.peak_to_peak)?;
+    st.serialize_field("mean_m", &ind.mean)?;
+    st.end()
 }
 
 #[cfg(test)]

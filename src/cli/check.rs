@@ -72,8 +72,11 @@ enum FilmArg {
 
 #[derive(Serialize)]
 struct Side {
+    #[serde(serialize_with = "tribogear::analysis::indicators::serialize_m")]
     dte: Indicators,
+    #[serde(serialize_with = "tribogear::analysis::indicators::serialize_m")]
     z_p: Indicators,
+    #[serde(serialize_with = "tribogear::analysis::indicators::serialize_m")]
     x_p: Indicators,
     wall_s: f64,
     steps: usize,

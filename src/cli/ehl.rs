@@ -144,10 +144,20 @@ pub fn run(a: Args) -> Result<()> {
     let kin = pair.kinematics(s, tribogear::geometry::rpm_to_rad_s(speed));
     let g = c.groups(&lub);
     let t0 = std::time::Instant::now();
+    let header = tribogear::provenance::CsvHeader::new(
+        if a.dry {
+            "dry contact CSV"
+        } else {
+            "EHL contact CSV"
+        },
+        &cfg,
+        None,
+        &super::command_line(),
+    );
     let mut csv = String::new();
     let report = if a.dry {
         let d = ws.solve_dry(&c)?;
-        writeln!(csv, "x_m,p_pa,gap_m")?;
+        csv.push_str(&header.render(&[("x_m", "m"), ("p_pa", "Pa"), ("gap_m", "m")]));
         for i in 0..d.x_m.len() {
             writeln!(csv, "{:.9e},{:.9e},{:.9e}", d.x_m[i], d.p_pa[i], d.gap_m[i])?;
         }
@@ -181,7 +191,12 @@ pub fn run(a: Args) -> Result<()> {
         }
     } else {
         let r = ws.solve_steady(&c, &lub)?;
-        writeln!(csv, "x_m,p_pa,h_m,viscosity_pa_s")?;
+        csv.push_str(&header.render(&[
+            ("x_m", "m"),
+            ("p_pa", "Pa"),
+            ("h_m", "m"),
+            ("viscosity_pa_s", "Pa s"),
+        ]));
         for i in 0..r.x_m.len() {
             writeln!(
                 csv,

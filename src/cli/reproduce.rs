@@ -220,7 +220,10 @@ pub fn run(a: Args) -> Result<()> {
     // figure 9: the indicator study
     eprintln!("reproduce: indicator sweep");
     let rows = run_cases(&cfg, Some(&map), &report::sweep_cases(&cfg, &cracks), None)?;
-    let csv = sweep::to_csv(&rows);
+    let csv = sweep::to_csv(
+        &super::sweep::sweep_header(&cfg, Some((&map, &map_path))),
+        &rows,
+    );
     tribogear::io::write_atomic(&out.join("data").join("sweep.csv"), csv.as_bytes())?;
     let fig9_title = format!(
         "Condition indicators against crack severity, {:.0} rpm, {:.0} N m",

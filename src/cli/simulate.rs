@@ -67,8 +67,11 @@ struct Report {
     wall_s: f64,
     steps_per_s: f64,
     newton_iterations_per_step: f64,
+    #[serde(serialize_with = "tribogear::analysis::indicators::serialize_m")]
     dte: tribogear::analysis::indicators::Indicators,
+    #[serde(serialize_with = "tribogear::analysis::indicators::serialize_m")]
     z_p: tribogear::analysis::indicators::Indicators,
+    #[serde(serialize_with = "tribogear::analysis::indicators::serialize_m")]
     x_p: tribogear::analysis::indicators::Indicators,
     map: String,
     config_hash: String,
@@ -168,7 +171,14 @@ pub fn run(a: Args) -> Result<()> {
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if let Some(p) = &a.csv {
-        tribogear::io::write_atomic(p, simulation_csv(&sim).as_bytes())
+        let map_path = map.as_ref().map(|m| m.1.display().to_string());
+        let header = tribogear::provenance::CsvHeader::new(
+            "run CSV",
+            &cfg,
+            map_path.as_deref().map(|path| (map_hash.as_str(), path)),
+            &super::command_line(),
+        );
+        tribogear::io::write_atomic(p, simulation_csv(&header, &sim).as_bytes())
             .with_context(|| format!("writing {}", p.display()))?;
     }
     let sum = Summary::of(&sim);

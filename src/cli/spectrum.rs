@@ -48,6 +48,8 @@ struct OrderPeak {
 struct OrderReport {
     file: String,
     signal: String,
+    /// unit of the peaks' `amplitude` (the signal's)
+    amplitude_unit: String,
     mesh_order: u32,
     revolutions: usize,
     resolution_orders: f64,
@@ -58,6 +60,8 @@ struct OrderReport {
 struct Report {
     file: String,
     signal: String,
+    /// unit of the peaks' `amplitude` (the signal's)
+    amplitude_unit: String,
     f_mesh_hz: f64,
     f_pinion_hz: f64,
     revolutions: usize,
@@ -86,7 +90,7 @@ pub fn run(a: Args) -> Result<()> {
     let fp = rpm / 60.0;
     let z = cfg.gear.teeth_pinion;
     if a.order {
-        return order(&a, &r, &x, fp, z);
+        return order(&a, &r, &cfg, &x, fp, z);
     }
     // whole revolutions only, so that the mesh harmonics and sidebands fall on bins
     let per_rev = (1.0 / (fp * dt)).round() as usize;
@@ -107,6 +111,7 @@ pub fn run(a: Args) -> Result<()> {
     let report = Report {
         file: a.file.display().to_string(),
         signal: a.signal.clone(),
+        amplitude_unit: signal_unit(&r, &a.signal),
         f_mesh_hz: fp * z as f64,
         f_pinion_hz: fp,
         revolutions: revs,
@@ -115,7 +120,7 @@ pub fn run(a: Args) -> Result<()> {
         natural_frequencies_hz: natural,
     };
     if let Some(p) = &a.out {
-        write_csv(p, "freq_hz", &s)?;
+        write_csv(p, ("freq_hz", "Hz"), &r, &a.signal, &cfg, &s)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -136,7 +141,7 @@ pub fn run(a: Args) -> Result<()> {
 
 /// `spectrum --order`: the order spectrum with mesh orders and sidebands labelled (order k Z_p
 /// is "k*fm", k Z_p + n is "k*fm+n*fp" with f_p one order).
-fn order(a: &Args, r: &H5Reader, x: &[f64], fp: f64, z: u32) -> Result<()> {
+fn order(a: &Args, r: &H5Reader, cfg: &Config, x: &[f64], fp: f64, z: u32) -> Result<()> {
     if a.samples_per_rev < 8 * z as usize {
         bail!(
             "--samples-per-rev {}: need at least {} (8 per mesh order period)",
@@ -158,6 +163,7 @@ fn order(a: &Args, r: &H5Reader, x: &[f64], fp: f64, z: u32) -> Result<()> {
     let report = OrderReport {
         file: a.file.display().to_string(),
         signal: a.signal.clone(),
+        amplitude_unit: signal_unit(r, &a.signal),
         mesh_order: z,
         revolutions: revs,
         resolution_orders: 1.0 / revs as f64,
@@ -171,7 +177,7 @@ fn order(a: &Args, r: &H5Reader, x: &[f64], fp: f64, z: u32) -> Result<()> {
             .collect(),
     };
     if let Some(p) = &a.out {
-        write_csv(p, "order", &s)?;
+        write_csv(p, ("order", "1"), r, &a.signal, cfg, &s)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -187,13 +193,45 @@ fn order(a: &Args, r: &H5Reader, x: &[f64], fp: f64, z: u32) -> Result<()> {
     Ok(())
 }
 
-/// The spectrum as CSV (`axis`, amplitude), written atomically.
+/// Unit of `signal` in the run file `r`: its `units` attribute (UDUNITS: m, rad, N); files
+/// without one hold the SI signals of docs/schema.md.
+fn signal_unit(r: &H5Reader, signal: &str) -> String {
+    r.attr_str(signal, "units").unwrap_or_else(|_| {
+        match signal {
+            "theta_p" | "theta_g" | "shaft_angle" => "rad",
+            "mesh_force" => "N",
+            _ => "m",
+        }
+        .to_string()
+    })
+}
+
+/// The spectrum as CSV (`axis` with its unit, the amplitude in the signal's unit) after the
+/// provenance header of the run file `r` (its configuration and map), written atomically.
 fn write_csv(
     path: &std::path::Path,
-    axis: &str,
+    axis: (&str, &str),
+    r: &H5Reader,
+    signal: &str,
+    cfg: &Config,
     s: &tribogear::analysis::spectrum::Spectrum,
 ) -> Result<()> {
-    let mut csv = format!("{axis},amplitude\n");
+    let unit = signal_unit(r, signal);
+    let amplitude = format!("amplitude_{}", unit.to_lowercase().replace('/', "_per_"));
+    let map_hash = r
+        .attr_str("/", "map_physics_hash")
+        .unwrap_or_else(|_| "none".into());
+    let header = tribogear::provenance::CsvHeader::new(
+        if axis.0 == "order" {
+            "order spectrum CSV"
+        } else {
+            "spectrum CSV"
+        },
+        cfg,
+        (map_hash != "none").then_some((map_hash.as_str(), "none")),
+        &super::command_line(),
+    );
+    let mut csv = header.render(&[axis, (&amplitude, &unit)]);
     for (f, v) in s.freq_hz.iter().zip(&s.amplitude) {
         csv.push_str(&format!("{f:.6},{v:.9e}\n"));
     }

@@ -67,21 +67,23 @@ pub fn run(a: Args) -> Result<()> {
 
     if let Some(path) = &a.out {
         let mut csv = String::new();
-        let prov = Provenance::new(&cfg);
-        writeln!(
-            csv,
-            "# tribogear stiffness; {} {}; config_hash {}",
-            prov.program, prov.git_commit, prov.config_hash
-        )?;
-        writeln!(
-            csv,
-            "# crack severity {severity} ({:?}), angle {} deg; units: rad, m, N/m",
-            cfg.crack.severity_reference, cfg.crack.angle_deg
-        )?;
-        writeln!(
-            csv,
-            "theta_rad,tooth_1,s1_m,k_li1_n_per_m,tooth_2,s2_m,k_li2_n_per_m,k_mesh_hertz_n_per_m,k_mesh_hertz_healthy_n_per_m"
-        )?;
+        let header = tribogear::provenance::CsvHeader::new(
+            "stiffness CSV",
+            &cfg,
+            None,
+            &super::command_line(),
+        );
+        csv.push_str(&header.render(&[
+            ("theta_rad", "rad"),
+            ("tooth_1", "-"),
+            ("s1_m", "m"),
+            ("k_li1_n_per_m", "N/m"),
+            ("tooth_2", "-"),
+            ("s2_m", "m"),
+            ("k_li2_n_per_m", "N/m"),
+            ("k_mesh_hertz_n_per_m", "N/m"),
+            ("k_mesh_hertz_healthy_n_per_m", "N/m"),
+        ]));
         for i in 0..rev.theta_rad.len() {
             write!(csv, "{:.9}", rev.theta_rad[i])?;
             for p in rev.pairs[i] {

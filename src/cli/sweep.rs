@@ -7,6 +7,7 @@ use anyhow::{bail, Context, Result};
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 use tribogear::config::ContactModel;
+use tribogear::provenance::CsvHeader;
 use tribogear::study::sweep::{self, SweepRow};
 
 #[derive(Debug, clap::Args)]
@@ -47,9 +48,9 @@ pub struct Args {
     json: bool,
 }
 
-fn emit(rows: &[SweepRow], a: &Args) -> Result<()> {
+fn emit(rows: &[SweepRow], header: &CsvHeader, a: &Args) -> Result<()> {
     if let Some(p) = &a.out {
-        tribogear::io::write_atomic(p, sweep::to_csv(rows).as_bytes())
+        tribogear::io::write_atomic(p, sweep::to_csv(header, rows).as_bytes())
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if a.json {
@@ -97,17 +98,44 @@ pub fn run(a: Args) -> Result<()> {
         super::positive("--revolutions", r)?;
     }
     if !a.merge.is_empty() {
+        let mut header: Option<CsvHeader> = None;
         let parts = a
             .merge
             .iter()
             .map(|p| {
                 let text = std::fs::read_to_string(p)
                     .with_context(|| format!("reading {}", p.display()))?;
+                // the joined table keeps the shards' provenance (they must agree), with
+                // the command that joined them
+                let h = CsvHeader::from_csv(&text).with_context(|| {
+                    format!(
+                        "{}: no provenance header (a sweep table of this version?)",
+                        p.display()
+                    )
+                })?;
+                if let Some(first) = &header {
+                    if (&first.provenance.config_hash, &first.map_physics_hash)
+                        != (&h.provenance.config_hash, &h.map_physics_hash)
+                    {
+                        bail!(
+                            "{}: config hash {} / map {} differ from the first shard's {} / {}",
+                            p.display(),
+                            h.provenance.config_hash,
+                            h.map_physics_hash,
+                            first.provenance.config_hash,
+                            first.map_physics_hash
+                        );
+                    }
+                } else {
+                    header = Some(h);
+                }
                 sweep::read_csv(&text).with_context(|| format!("reading {}", p.display()))
             })
             .collect::<Result<Vec<_>>>()?;
         let rows = sweep::merge(parts)?;
-        return emit(&rows, &a);
+        let mut header = header.expect("at least one shard");
+        header.command = super::command_line();
+        return emit(&rows, &header, &a);
     }
     let cfg = load_config(a.config.config.as_deref())?;
     let models: Vec<ContactModel> = a
@@ -140,13 +168,17 @@ pub fn run(a: Args) -> Result<()> {
     )?;
     let needs_map = models.iter().any(|m| *m != ContactModel::Hertz);
     let map = if needs_map {
-        let (m, _) = load_or_build_map(a.config.config.as_deref(), &cfg, a.maps.as_deref())?;
-        Some(m)
+        Some(load_or_build_map(
+            a.config.config.as_deref(),
+            &cfg,
+            a.maps.as_deref(),
+        )?)
     } else {
         None
     };
-    let rows = run_cases(&cfg, map.as_ref(), &cases, a.revolutions)?;
-    emit(&rows, &a)
+    let rows = run_cases(&cfg, map.as_ref().map(|m| &m.0), &cases, a.revolutions)?;
+    let header = sweep_header(&cfg, map.as_ref().map(|(m, p)| (m, p.as_path())));
+    emit(&rows, &header, &a)
 }
 
 /// [`sweep::run_cases`] with a progress bar on stderr. Shared with `reproduce`.
@@ -160,4 +192,20 @@ pub fn run_cases(
     Ok(sweep::run_cases(cfg, map, cases, revolutions, &|| {
         pb.inc(1)
     })?)
+}
+
+/// The provenance header of a sweep table run with `cfg` over `map` (and its path). Shared
+/// with `reproduce`.
+pub fn sweep_header(
+    cfg: &tribogear::config::Config,
+    map: Option<(&tribogear::maps::ContactMap, &std::path::Path)>,
+) -> CsvHeader {
+    let path = map.map(|(_, p)| p.display().to_string());
+    CsvHeader::new(
+        "sweep table",
+        cfg,
+        map.map(|(m, _)| m.provenance.physics_hash.as_str())
+            .zip(path.as_deref()),
+        &super::command_line(),
+    )
 }

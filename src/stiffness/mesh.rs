@@ -71,10 +71,13 @@ pub struct PairSample {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Stats {
     /// Mean (N/m).
+    #[serde(rename = "mean_n_per_m")]
     pub mean: f64,
     /// Minimum (N/m).
+    #[serde(rename = "min_n_per_m")]
     pub min: f64,
     /// Maximum (N/m).
+    #[serde(rename = "max_n_per_m")]
     pub max: f64,
 }
 

@@ -62,10 +62,13 @@ pub struct ModelRun {
     /// Crack severity.
     pub crack: f64,
     /// DTE (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub dte: Indicators,
     /// Pinion LOA displacement (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub z_p: Indicators,
     /// Pinion OLOA displacement (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub x_p: Indicators,
     /// amplitudes of the first four mesh harmonics of the DTE (m)
     pub mesh_harmonics_m: [f64; 4],
@@ -105,8 +108,10 @@ pub struct CheckSummary {
     /// Mesh cycles compared.
     pub cycles: f64,
     /// DTE of the surrogate window (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub surrogate: Indicators,
     /// DTE of the coupled window (m).
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub coupled: Indicators,
     /// Their differences.
     pub diff: CheckDiff,
@@ -154,6 +159,7 @@ pub struct StudySummary {
     pub runs: Vec<ModelRun>,
     /// DTE of the TDC model at the worst crack with the quasi-static squeeze damper
     /// (`dynamics.film_dynamics = "quasi-static"`) instead of the relaxing film.
+    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
     pub tdc_quasi_static_dte: Indicators,
     /// The TDC cluster in [`PAPER_CLUSTER_BAND_HZ`], if any.
     pub cluster: Option<Cluster>,

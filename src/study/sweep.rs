@@ -7,6 +7,7 @@ use crate::dynamics::case::{simulate, CaseError};
 use crate::error::{ConfigError, UnknownContactModel};
 use crate::maps::ContactMap;
 use crate::output::Summary;
+use crate::provenance::CsvHeader;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -36,20 +37,20 @@ pub struct SweepRow {
     /// Pinion speed (rpm).
     pub speed_rpm: f64,
     /// DTE RMS (m).
-    #[serde(rename = "dte_rms")]
+    #[serde(alias = "dte_rms")]
     pub dte_rms_m: f64,
     /// DTE kurtosis.
     pub dte_kurtosis: f64,
     /// DTE peak-to-peak (m).
-    #[serde(rename = "dte_peak_to_peak")]
+    #[serde(alias = "dte_peak_to_peak")]
     pub dte_peak_to_peak_m: f64,
     /// z_p RMS (m).
-    #[serde(rename = "z_p_rms")]
+    #[serde(alias = "z_p_rms")]
     pub z_p_rms_m: f64,
     /// z_p kurtosis.
     pub z_p_kurtosis: f64,
     /// x_p RMS (m).
-    #[serde(rename = "x_p_rms")]
+    #[serde(alias = "x_p_rms")]
     pub x_p_rms_m: f64,
     /// x_p kurtosis.
     pub x_p_kurtosis: f64,
@@ -221,11 +222,14 @@ const COLUMNS: [&str; 11] = [
     "x_p_kurtosis",
 ];
 
-/// The table as CSV: the indicators with 13 significant digits, so that a table read back
+/// Units of [`COLUMNS`] (`1` dimensionless, `-` a label).
+const UNITS: [&str; 11] = ["1", "-", "1", "rpm", "m", "1", "m", "m", "1", "m", "1"];
+
+/// The table as CSV after the provenance `header`: the indicators with 13 significant digits, so that a table read back
 /// and written again is the same text (what [`merge`] of shards relies on).
-pub fn to_csv(rows: &[SweepRow]) -> String {
-    let mut s = COLUMNS.join(",");
-    s.push('\n');
+pub fn to_csv(header: &CsvHeader, rows: &[SweepRow]) -> String {
+    let columns: Vec<(&str, &str)> = COLUMNS.into_iter().zip(UNITS).collect();
+    let mut s = header.render(&columns);
     for r in rows {
         s.push_str(&format!(
             "{},{},{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e}\n",
@@ -339,11 +343,20 @@ mod tests {
     /// Written and read back, a table writes the same text; columns are found by name.
     #[test]
     fn csv_round_trip_is_text_identical() {
-        let text = to_csv(&[row(0, ContactModel::Ddc), row(1, ContactModel::Tdc)]);
-        assert!(text.starts_with("case,model,crack,speed_rpm,dte_rms_m,"));
+        let header = CsvHeader::new("sweep table", &Config::paper(), None, "test");
+        let text = to_csv(
+            &header,
+            &[row(0, ContactModel::Ddc), row(1, ContactModel::Tdc)],
+        );
+        let first_row = text.lines().position(|l| !l.starts_with('#')).unwrap();
+        assert!(text
+            .lines()
+            .nth(first_row)
+            .unwrap()
+            .starts_with("case,model,crack,speed_rpm,dte_rms_m,"));
         let back = read_csv(&text).unwrap();
         assert_eq!(back[1].model, ContactModel::Tdc);
-        assert_eq!(to_csv(&back), text);
+        assert_eq!(to_csv(&header, &back), text);
         let by_name = "# comment\nmodel,case,x_p_kurtosis,x_p_rms,z_p_kurtosis,z_p_rms_m,dte_peak_to_peak_m,dte_kurtosis,dte_rms,speed_rpm,crack\n\
                        ddc,0,2.9,3e-8,3.1,2e-7,4e-6,3,1e-6,2400,0\n";
         let r = read_csv(by_name).unwrap();
@@ -358,7 +371,7 @@ mod tests {
         let bad = text.replace(",ddc,", ",dry,");
         assert!(matches!(
             read_csv(&bad),
-            Err(SweepError::Model { line: 2, .. })
+            Err(SweepError::Model { line, .. }) if line == first_row + 2
         ));
     }
 
