@@ -83,10 +83,17 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
     args.extend(parts.iter().map(|p| p.to_str().unwrap().to_string()));
     let argv: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
     run(&argv);
-    assert_eq!(
-        std::fs::read_to_string(&merged).unwrap(),
-        std::fs::read_to_string(&all).unwrap()
-    );
+    // the same text but the provenance header's command line (the merge's)
+    let but_command = |p: &std::path::Path| -> String {
+        let text = std::fs::read_to_string(p).unwrap();
+        let lines: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with("# command: "))
+            .collect();
+        assert!(lines.len() + 1 == text.lines().count(), "one command line");
+        lines.join("\n")
+    };
+    assert_eq!(but_command(&merged), but_command(&all));
     // spectrum of a simulate output: mesh and pinion rates, labelled peaks
     let h5 = dir.path().join("run.h5");
     run(&[
