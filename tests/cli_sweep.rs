@@ -33,12 +33,12 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
         "model",
         "crack",
         "speed_rpm",
-        "dte_rms",
+        "dte_rms_m",
         "dte_kurtosis",
-        "dte_peak_to_peak",
-        "z_p_rms",
+        "dte_peak_to_peak_m",
+        "z_p_rms_m",
         "z_p_kurtosis",
-        "x_p_rms",
+        "x_p_rms_m",
         "x_p_kurtosis",
     ] {
         assert!(!rows[0][k].is_null(), "{k}");
@@ -50,7 +50,7 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
         "simulate", "--config", TINY, "--maps", m, "--model", "tdc", "--crack", "0.7", "--json",
     ]))
     .unwrap();
-    assert_eq!(r["dte_rms"], s["dte"]["rms"]);
+    assert_eq!(r["dte_rms_m"], s["dte"]["rms_m"]);
     assert_eq!(r["x_p_kurtosis"], s["x_p"]["kurtosis"]);
     // shards 1/2 and 2/2 merge into the same table
     let mut parts = Vec::new();
@@ -83,10 +83,17 @@ fn sweep_rows_equal_simulate_and_shards_merge() {
     args.extend(parts.iter().map(|p| p.to_str().unwrap().to_string()));
     let argv: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
     run(&argv);
-    assert_eq!(
-        std::fs::read_to_string(&merged).unwrap(),
-        std::fs::read_to_string(&all).unwrap()
-    );
+    // the same text but the provenance header's command line (the merge's)
+    let but_command = |p: &std::path::Path| -> String {
+        let text = std::fs::read_to_string(p).unwrap();
+        let lines: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with("# command: "))
+            .collect();
+        assert!(lines.len() + 1 == text.lines().count(), "one command line");
+        lines.join("\n")
+    };
+    assert_eq!(but_command(&merged), but_command(&all));
     // spectrum of a simulate output: mesh and pinion rates, labelled peaks
     let h5 = dir.path().join("run.h5");
     run(&[
