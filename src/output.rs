@@ -2,9 +2,13 @@
 //! attributes) and as CSV, and the condition-indicator summary of eqs. 3-4.
 
 use crate::analysis::indicators::Indicators;
+use crate::analysis::resample::{
+    add_noise, filter_description, stream_of, ResampleError, Resampler,
+};
 use crate::config::Config;
 use crate::dynamics::case::Simulation;
 use crate::dynamics::coupled::CheckOutcome;
+use crate::dynamics::model::{Plant, NDOF};
 use crate::dynamics::run::Record;
 use crate::io::h5::{H5Error, H5Writer};
 use crate::provenance::Provenance;
@@ -194,6 +198,267 @@ pub fn put_record(w: &mut H5Writer, prefix: &str, r: &Record) -> Result<(), H5Er
         w.dataset_f64(&at(name), &pairs(v), &[n, 2], units)?;
         w.dims(&at(name), &[&time, &pair], long_name)?;
     }
+    // sensor channels (docs/schema.md, "Sensor channels"): velocities and accelerations from
+    // the integrator's state, the housing accelerations of the rigid-housing model
+    for c in motion_channels(r) {
+        w.dataset_f64(&at(&c.name), &c.values, &[n], c.units)?;
+        w.dims(&at(&c.name), &[&time], &c.long_name)?;
+    }
+    Ok(())
+}
+
+/// One time series of a record written as a 1-D dataset over `time`, and a DAQ channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    /// Dataset name.
+    pub name: String,
+    /// UDUNITS unit.
+    pub units: &'static str,
+    /// CF long name.
+    pub long_name: String,
+    /// Values per recorded step.
+    pub values: Vec<f64>,
+    /// A sensor reading (measurement noise applies) rather than a reference quantity of the
+    /// simulation (mesh force, the profile's operating state: noise-free labels).
+    pub measured: bool,
+}
+
+/// Coordinate names and units, in the order of `Record::q`.
+const DOFS: [(&str, &str, &str); NDOF] = [
+    ("theta_p", "rad", "pinion torsional vibration angle"),
+    ("theta_g", "rad", "gear torsional vibration angle"),
+    ("z_p", "m", "pinion centre along the line of action"),
+    ("z_g", "m", "gear centre along the line of action"),
+    ("x_p", "m", "pinion centre off the line of action"),
+    ("x_g", "m", "gear centre off the line of action"),
+];
+
+/// The bearing channels: (suffix, coordinate index, long name).
+const BEARINGS: [(&str, usize, &str); 4] = [
+    ("p_z", 2, "pinion bearing housing, line of action (z)"),
+    (
+        "p_x",
+        4,
+        "pinion bearing housing, off the line of action (x)",
+    ),
+    ("g_z", 3, "gear bearing housing, line of action (z)"),
+    ("g_x", 5, "gear bearing housing, off the line of action (x)"),
+];
+
+/// Velocities `v_<dof>` and accelerations `a_<dof>` of the six coordinates (the integrator's
+/// v and a after each step) and the housing accelerations `housing_acc_<p|g>_<z|x>`.
+///
+/// Transfer model (first model, rigid housing at the bearing): the plant has no housing
+/// degree of freedom; each bearing spring k_b (with its damper c_b) stands for the bearing and
+/// its support together, and the accelerometer is taken as rigidly joined to the shaft centre
+/// at the bearing, so the housing acceleration along z (LOA) or x (OLOA) is the shaft
+/// centre's translational acceleration there (m/s^2). The force that path transmits to the
+/// housing is [`bearing_channels`]'s `bearing_force_*` (N), the input of any housing transfer
+/// function a user applies afterwards (e.g. a_h = F_b / m_h for an effective housing mass).
+pub fn motion_channels(r: &Record) -> Vec<Channel> {
+    let mut out = Vec::with_capacity(2 * NDOF + BEARINGS.len());
+    for (i, (dof, unit, what)) in DOFS.iter().enumerate() {
+        let rate = if *unit == "rad" { "rad/s" } else { "m/s" };
+        out.push(Channel {
+            name: format!("v_{dof}"),
+            units: rate,
+            long_name: format!("velocity of the {what} (integrator state)"),
+            values: r.velocity(i),
+            measured: true,
+        });
+    }
+    for (i, (dof, unit, what)) in DOFS.iter().enumerate() {
+        let acc = if *unit == "rad" { "rad/s^2" } else { "m/s^2" };
+        out.push(Channel {
+            name: format!("a_{dof}"),
+            units: acc,
+            long_name: format!("acceleration of the {what} (integrator state)"),
+            values: r.acceleration(i),
+            measured: true,
+        });
+    }
+    for (suffix, i, what) in BEARINGS {
+        out.push(Channel {
+            name: format!("housing_acc_{suffix}"),
+            units: "m/s^2",
+            long_name: format!(
+                "{what} acceleration (rigid housing: the shaft centre's acceleration)"
+            ),
+            values: r.acceleration(i),
+            measured: true,
+        });
+    }
+    out
+}
+
+/// The forces the bearings transmit to the housing, `bearing_force_<p|g>_<z|x>` = k_b q + c_b v
+/// (N; the reaction of the bearing spring and damper of eqs. 1c-1f on the housing, positive
+/// along +z / +x), from the recorded q and v and the plant's bearing stiffness and damping.
+pub fn bearing_channels(r: &Record, plant: &Plant) -> Vec<Channel> {
+    BEARINGS
+        .iter()
+        .map(|&(suffix, i, what)| Channel {
+            name: format!("bearing_force_{suffix}"),
+            units: "N",
+            long_name: format!("force transmitted to the {what}: k_b q + c_b v"),
+            values: r
+                .q
+                .iter()
+                .zip(&r.v)
+                .map(|(q, v)| plant.k[i] * q[i] + plant.c[i] * v[i])
+                .collect(),
+            measured: true,
+        })
+        .collect()
+}
+
+/// The channels a DAQ records (`daq/` group): the six displacements, dte, velocities,
+/// accelerations, housing accelerations and bearing forces (measured), and the mesh force and
+/// a profile's speed, torque and shaft angle (references, noise-free).
+pub fn daq_channels(r: &Record, plant: &Plant) -> Vec<Channel> {
+    let mut out: Vec<Channel> = DOFS
+        .iter()
+        .enumerate()
+        .map(|(i, (dof, unit, what))| Channel {
+            name: dof.to_string(),
+            units: unit,
+            long_name: format!("displacement of the {what}"),
+            values: r.coordinate(i),
+            measured: true,
+        })
+        .collect();
+    out.push(Channel {
+        name: "dte".into(),
+        units: "m",
+        long_name: "dynamic transmission error (includes the backlash)".into(),
+        values: r.dte.clone(),
+        measured: true,
+    });
+    out.extend(motion_channels(r));
+    out.extend(bearing_channels(r, plant));
+    let mut reference = |name: &str, units: &'static str, long_name: &str, v: &[f64]| {
+        out.push(Channel {
+            name: name.into(),
+            units,
+            long_name: long_name.into(),
+            values: v.to_vec(),
+            measured: false,
+        })
+    };
+    reference(
+        "mesh_force",
+        "N",
+        "total mesh force (reference)",
+        &r.mesh_force,
+    );
+    if !r.speed_rpm.is_empty() {
+        reference(
+            "speed",
+            "rpm",
+            "pinion speed of the profile (reference)",
+            &r.speed_rpm,
+        );
+        reference(
+            "torque",
+            "N m",
+            "pinion torque of the profile (reference)",
+            &r.torque_n_m,
+        );
+        reference(
+            "shaft_angle",
+            "rad",
+            "prescribed pinion rotation (reference, order tracking)",
+            &r.shaft_angle_rad,
+        );
+    }
+    out
+}
+
+/// What `simulate --sample-rate` asks of the run file's `daq/` group.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DaqOptions {
+    /// DAQ sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// Measurement noise on the measured channels: (SNR in dB, seed).
+    pub noise: Option<(f64, u64)>,
+}
+
+/// Errors of the run file with a DAQ group.
+#[derive(Debug, thiserror::Error)]
+pub enum RunFileError {
+    /// Writing the file.
+    #[error(transparent)]
+    H5(#[from] H5Error),
+    /// Resampling or noise.
+    #[error("DAQ channels: {0}")]
+    Daq(#[from] ResampleError),
+}
+
+/// The DAQ channels of `sim` resampled to `opts.sample_rate_hz` (anti-aliasing filter of
+/// `analysis::resample`) with noise on the measured ones; the resampler (times, rate) and
+/// the noise standard deviation of each channel (0 without noise).
+pub fn daq_record(
+    sim: &Simulation,
+    opts: &DaqOptions,
+) -> Result<(Resampler, Vec<(Channel, f64)>), ResampleError> {
+    let r = &sim.record;
+    let t0 = r.t.first().copied().unwrap_or(0.0);
+    let rs = Resampler::new(t0, sim.settings.dt_s(), r.t.len(), opts.sample_rate_hz)?;
+    let channels = daq_channels(r, &sim.plant);
+    let inputs: Vec<&[f64]> = channels.iter().map(|c| c.values.as_slice()).collect();
+    let resampled = rs.apply(&inputs)?;
+    let mut out = Vec::with_capacity(channels.len());
+    for (c, mut values) in channels.iter().zip(resampled) {
+        let sigma = match opts.noise {
+            Some((snr_db, seed)) if c.measured => {
+                add_noise(&mut values, snr_db, seed, stream_of(&c.name))?
+            }
+            _ => 0.0,
+        };
+        out.push((
+            Channel {
+                name: c.name.clone(),
+                units: c.units,
+                long_name: c.long_name.clone(),
+                values,
+                measured: c.measured,
+            },
+            sigma,
+        ));
+    }
+    Ok((rs, out))
+}
+
+/// The `daq/` group of a run file (docs/schema.md, "DAQ group").
+fn put_daq(w: &mut H5Writer, sim: &Simulation, opts: &DaqOptions) -> Result<(), RunFileError> {
+    let (rs, channels) = daq_record(sim, opts)?;
+    let n = rs.len();
+    w.group("daq")?;
+    w.attr_f64("daq", "sample_rate_hz", rs.rate_hz())?;
+    w.attr_str("daq", "filter", &filter_description())?;
+    w.attr_f64("daq", "filter_half_span_s", rs.half_span_s())?;
+    match opts.noise {
+        Some((snr_db, seed)) => {
+            w.attr_f64("daq", "noise_snr_db", snr_db)?;
+            w.attr_i64("daq", "noise_seed", seed as i64)?;
+            w.attr_str(
+                "daq",
+                "noise",
+ "white Gaussian per measured channel, variance = the channel's power about its mean / 10^(SNR/10); xoshiro256** seeded by SplitMix64 from (seed, FNV-1a of the channel name), Box-Muller",
+            )?;
+        }
+        None => w.attr_str("daq", "noise", "none")?,
+    }
+    w.dataset_f64("daq/time", &rs.times(), &[n], "s")?;
+    w.coordinate("daq/time", "DAQ sample time (k / sample_rate_hz)")?;
+    for (c, sigma) in channels {
+        let path = format!("daq/{}", c.name);
+        w.dataset_f64(&path, &c.values, &[n], c.units)?;
+        w.dims(&path, &["daq/time"], &c.long_name)?;
+        if c.measured {
+            w.attr_f64(&path, "noise_std", sigma)?;
+        }
+    }
     Ok(())
 }
 
@@ -205,6 +470,24 @@ pub fn write_simulation_h5(
     sim: &Simulation,
     map_hash: &str,
 ) -> Result<(), H5Error> {
+    simulation_h5(cfg, sim, map_hash)?.write_atomic(path)
+}
+
+/// [`write_simulation_h5`] with the `daq/` group of `daq` (resampled channels, noise).
+pub fn write_simulation_daq_h5(
+    path: &Path,
+    cfg: &Config,
+    sim: &Simulation,
+    map_hash: &str,
+    daq: &DaqOptions,
+) -> Result<(), RunFileError> {
+    let mut w = simulation_h5(cfg, sim, map_hash)?;
+    put_daq(&mut w, sim, daq)?;
+    Ok(w.write_atomic(path)?)
+}
+
+/// The run file of `sim` in memory.
+fn simulation_h5(cfg: &Config, sim: &Simulation, map_hash: &str) -> Result<H5Writer, H5Error> {
     let mut w = H5Writer::new();
     w.attr_str("/", "format", "tribogear simulation")?;
     put_provenance(&mut w, cfg, map_hash)?;
@@ -226,7 +509,12 @@ pub fn write_simulation_h5(
             .mesh_frequencies_hz(crate::dynamics::modes::LABEL_MIN_MESH_ENERGY),
     )?;
     put_record(&mut w, "", &sim.record)?;
-    w.write_atomic(path)
+    let n = sim.record.t.len();
+    for c in bearing_channels(&sim.record, &sim.plant) {
+        w.dataset_f64(&c.name, &c.values, &[n], c.units)?;
+        w.dims(&c.name, &["time"], &c.long_name)?;
+    }
+    Ok(w)
 }
 
 /// Write a check run: the surrogate and the coupled window under the groups `surrogate/`

@@ -84,10 +84,9 @@ pub fn positive(name: &str, v: f64) -> Result<f64> {
     }
 }
 
-/// Bytes the time loop records per step: time, six coordinates, DTE and mesh force (9 f64),
-/// tooth force, friction, film and position per pair slot (4 x [f64; 2]); see
-/// `tribogear::dynamics::run::Record`.
-const RECORD_BYTES_PER_STEP: f64 = (std::mem::size_of::<f64>() * (9 + 4 * 2)) as f64;
+/// Bytes the time loop records per step (`tribogear::dynamics::run::Record::BYTES_PER_STEP`:
+/// time, DTE, mesh force, q, v, a and the six per-slot arrays).
+const RECORD_BYTES_PER_STEP: f64 = tribogear::dynamics::run::Record::BYTES_PER_STEP as f64;
 
 /// Recorded steps of the window of `cfg` (the time loop's rounding aside).
 pub fn recorded_steps(cfg: &Config) -> f64 {

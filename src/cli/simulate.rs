@@ -11,7 +11,14 @@ use serde::Serialize;
 use std::path::PathBuf;
 use tribogear::config::ContactModel;
 use tribogear::dynamics::case::simulate;
-use tribogear::output::{simulation_csv, write_simulation_h5, Summary};
+use tribogear::dynamics::run::{Record, RunSettings};
+
+/// Measured DAQ channels (6 displacements, dte, 6 velocities, 6 accelerations, 4 housing
+/// accelerations, 4 bearing forces) and the mesh force; a profile adds 3.
+const DAQ_CHANNELS: usize = 6 + 1 + 6 + 6 + 4 + 4 + 1;
+use tribogear::output::{
+    simulation_csv, write_simulation_daq_h5, write_simulation_h5, DaqOptions, Summary,
+};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
@@ -50,9 +57,51 @@ pub struct Args {
     /// Write the recorded window as CSV.
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
+    /// Also write the DAQ channels resampled to this rate (Hz; e.g. 20000, 25600) through an
+    /// anti-aliasing filter, as the group `daq/` of --out (docs/schema.md, "DAQ group").
+    #[arg(long, value_name = "HZ", requires = "out")]
+    sample_rate: Option<f64>,
+    /// Measurement noise on the DAQ's measured channels at this signal-to-noise ratio (dB;
+    /// power about the mean), white Gaussian.
+    #[arg(long, value_name = "DB", requires = "sample_rate")]
+    noise_snr_db: Option<f64>,
+    /// Seed of the measurement noise (0 to 2^63 - 1; default 0).
+    #[arg(long, value_name = "N", requires = "noise_snr_db")]
+    noise_seed: Option<u64>,
     /// Print one JSON object to stdout.
     #[arg(long)]
     json: bool,
+}
+
+/// The DAQ options of `a`, validated (option, value and range in the error).
+fn daq_options(a: &Args, dt_s: f64) -> Result<Option<DaqOptions>> {
+    let Some(fs) = a.sample_rate else {
+        return Ok(None);
+    };
+    let step_rate = 1.0 / dt_s;
+    if !(fs.is_finite() && fs > 0.0 && fs <= step_rate) {
+        anyhow::bail!(
+            "--sample-rate {fs}: must be a finite number > 0 Hz and at most the simulation's \
+             step rate 1/dt = {step_rate:.6} Hz (raise simulation.steps_per_mesh for more)"
+        );
+    }
+    let noise = match a.noise_snr_db {
+        None => None,
+        Some(snr) => {
+            if !(snr.is_finite() && (-100.0..=300.0).contains(&snr)) {
+                anyhow::bail!("--noise-snr-db {snr}: must be a finite number in [-100, 300] dB");
+            }
+            let seed = a.noise_seed.unwrap_or(0);
+            if seed > i64::MAX as u64 {
+                anyhow::bail!("--noise-seed {seed}: must be in [0, {}]", i64::MAX);
+            }
+            Some((snr, seed))
+        }
+    };
+    Ok(Some(DaqOptions {
+        sample_rate_hz: fs,
+        noise,
+    }))
 }
 
 #[derive(Serialize)]
@@ -98,13 +147,38 @@ pub fn run(a: Args) -> Result<()> {
     }
     cfg.validate().context("command-line options")?;
     let profile = a.profile.as_deref().map(super::load_profile).transpose()?;
-    match &profile {
-        Some(p) => check_memory_budget(
-            tribogear::dynamics::case::profile_settings(&cfg, p).recorded_steps() as f64,
-            1.0,
-        )?,
-        None => check_memory_budget(recorded_steps(&cfg), 1.0)?,
-    }
+    let (steps, dt_s, per_step) = match &profile {
+        Some(p) => {
+            let s = tribogear::dynamics::case::profile_settings(&cfg, p);
+            let bytes = Record::BYTES_PER_STEP + Record::PROFILE_BYTES_PER_STEP;
+            (s.recorded_steps() as f64, s.dt_s(), bytes as f64)
+        }
+        None => {
+            let s = RunSettings {
+                omega_pinion_rad_s: cfg.operating.pinion_speed_rpm * std::f64::consts::TAU / 60.0,
+                teeth_pinion: cfg.gear.teeth_pinion,
+                steps_per_mesh: cfg.simulation.steps_per_mesh,
+                transient_revolutions: 0.0,
+                revolutions: cfg.simulation.revolutions,
+            };
+            (
+                recorded_steps(&cfg),
+                s.dt_s(),
+                Record::BYTES_PER_STEP as f64,
+            )
+        }
+    };
+    let daq = daq_options(&a, dt_s)?;
+    // the DAQ group's channels at the full rate (output::daq_channels), then resampled
+    let daq_per_step = daq.map_or(0.0, |d| {
+        let channels = (DAQ_CHANNELS + if profile.is_some() { 3 } else { 0 }) as f64;
+        channels * 8.0 * (1.0 + d.sample_rate_hz * dt_s)
+    });
+    // the budget counts steps of Record::BYTES_PER_STEP: these steps' bytes in that unit
+    check_memory_budget(
+        steps * (per_step + daq_per_step) / Record::BYTES_PER_STEP as f64,
+        1.0,
+    )?;
     let model = cfg.simulation.model;
     let map_path = (model != ContactModel::Hertz).then(|| {
         a.maps
@@ -164,8 +238,17 @@ pub fn run(a: Args) -> Result<()> {
         .map(|m| m.0.provenance.physics_hash.clone())
         .unwrap_or_else(|| "none".into());
     if let Some(p) = &a.out {
-        write_simulation_h5(p, &cfg, &sim, &map_hash)
-            .with_context(|| format!("writing {}", p.display()))?;
+        match &daq {
+            None => write_simulation_h5(p, &cfg, &sim, &map_hash)
+                .with_context(|| format!("writing {}", p.display()))?,
+            Some(d) => write_simulation_daq_h5(p, &cfg, &sim, &map_hash, d).with_context(|| {
+                format!(
+                    "writing {} with --sample-rate {}",
+                    p.display(),
+                    d.sample_rate_hz
+                )
+            })?,
+        }
     }
     if let Some(p) = &a.csv {
         tribogear::io::write_atomic(p, simulation_csv(&sim).as_bytes())

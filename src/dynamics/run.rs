@@ -46,6 +46,12 @@ pub struct Record {
     pub t: Vec<f64>,
     /// The six coordinates per step, [theta_p, theta_g, z_p, z_g, x_p, x_g].
     pub q: Vec<[f64; NDOF]>,
+    /// Their velocities (rad/s, m/s): the integrator's own v at the end of each step
+    /// (Newmark's v_{n+1}, `State::v`), not a difference of stored samples.
+    pub v: Vec<[f64; NDOF]>,
+    /// Their accelerations (rad/s^2, m/s^2): Newmark's a_{n+1} (`State::a`), the
+    /// acceleration that satisfies the equations of motion at the step's converged forces.
+    pub a: Vec<[f64; NDOF]>,
     /// Dynamic transmission error eps_d (m).
     pub dte: Vec<f64>,
     /// Total mesh force (N).
@@ -78,10 +84,20 @@ pub struct Record {
 }
 
 impl Record {
+    /// Bytes one recorded step takes in a constant-speed run: time, DTE and mesh force
+    /// (3 f64), q, v and a (3 x 6 f64) and the six per-slot arrays (6 x 2 f64); a profile run
+    /// adds 3 f64 (speed, torque, shaft angle), [`Record::PROFILE_BYTES_PER_STEP`]. What the
+    /// CLI's memory budget counts.
+    pub const BYTES_PER_STEP: usize = std::mem::size_of::<f64>() * (3 + 3 * NDOF + 6 * 2);
+    /// The profile datasets' bytes per step.
+    pub const PROFILE_BYTES_PER_STEP: usize = std::mem::size_of::<f64>() * 3;
+
     fn with_capacity(n: usize) -> Self {
         Self {
             t: Vec::with_capacity(n),
             q: Vec::with_capacity(n),
+            v: Vec::with_capacity(n),
+            a: Vec::with_capacity(n),
             dte: Vec::with_capacity(n),
             mesh_force: Vec::with_capacity(n),
             tooth_force: Vec::with_capacity(n),
@@ -102,6 +118,8 @@ impl Record {
     pub fn push(&mut self, state: &State, out: &StepOutput) {
         self.t.push(state.t);
         self.q.push(state.q);
+        self.v.push(state.v);
+        self.a.push(state.a);
         self.dte.push(out.eps_d);
         self.mesh_force.push(out.mesh.mesh_force_n);
         self.tooth_force.push(out.mesh.tooth_force_n);
@@ -126,6 +144,16 @@ impl Record {
     /// One coordinate's time series.
     pub fn coordinate(&self, i: usize) -> Vec<f64> {
         self.q.iter().map(|q| q[i]).collect()
+    }
+
+    /// One coordinate's velocity series (rad/s or m/s).
+    pub fn velocity(&self, i: usize) -> Vec<f64> {
+        self.v.iter().map(|v| v[i]).collect()
+    }
+
+    /// One coordinate's acceleration series (rad/s^2 or m/s^2).
+    pub fn acceleration(&self, i: usize) -> Vec<f64> {
+        self.a.iter().map(|a| a[i]).collect()
     }
 }
 
