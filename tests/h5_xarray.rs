@@ -40,6 +40,12 @@ def cf(ds, where):
 PAIR = ["tooth_force", "mu", "h_c", "s", "pair_stiffness", "ldf"]
 SERIES = ["t", "theta_p", "theta_g", "z_p", "z_g", "x_p", "x_g", "dte", "mesh_force",
           "mesh_stiffness"]
+DOFS = ["theta_p", "theta_g", "z_p", "z_g", "x_p", "x_g"]
+# sensor channels (docs/schema.md): velocities, accelerations, housing accelerations; the
+# bearing forces only in run files (a check outcome carries no plant)
+SENSORS = (["v_" + d for d in DOFS] + ["a_" + d for d in DOFS]
+           + ["housing_acc_" + w for w in ("p_z", "p_x", "g_z", "g_x")])
+BEARING = ["bearing_force_" + w for w in ("p_z", "p_x", "g_z", "g_x")]
 
 def record(group, profile):
     g = f[group] if group else f
@@ -51,7 +57,8 @@ def record(group, profile):
     need(np.array_equal(ds["time"].values, g["t"][()]), f"{group}: time != t")
     need(list(ds["pair"].values) == [0, 1], f"{group}: pair {ds['pair'].values}")
     need(ds["time"].attrs.get("units") == "s", f"{group}: time units")
-    series = SERIES + (["speed", "torque", "shaft_angle"] if profile else [])
+    series = (SERIES + SENSORS + ([] if group else BEARING)
+              + (["speed", "torque", "shaft_angle"] if profile else []))
     for name in series:
         need(ds[name].dims == ("time",), f"{group}{name}: dims {ds[name].dims}")
         need(np.array_equal(ds[name].values, g[name][()]), f"{group}{name}: values")
