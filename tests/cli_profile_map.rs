@@ -34,6 +34,27 @@ fn config_in(dir: &std::path::Path, edits: &[(&str, &str)]) -> String {
     write(dir, "tiny.toml", &text)
 }
 
+/// `simulate --config CFG [extra] --model ddc --profile PROF --out RUN` in `dir`.
+fn simulate_ddc_profile(
+    dir: &std::path::Path,
+    cfg: &str,
+    extra: &[&str],
+    prof: &str,
+    run: &std::path::Path,
+) -> std::process::Output {
+    let mut args = vec!["simulate", "--config", cfg];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&[
+        "--model",
+        "ddc",
+        "--profile",
+        prof,
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    output(dir, &args)
+}
+
 #[test]
 fn a_speed_outside_the_map_to_be_built_is_refused_before_building() {
     let dir = tempfile::tempdir().unwrap();
@@ -80,20 +101,7 @@ fn a_profile_outside_the_map_speeds_is_refused_naming_time_and_range() {
     assert!(!err.contains("building"), "no build started: {err}");
     // the dry contact does not depend on speed: DDC runs the same profile on that map
     let run = dir.path().join("ddc.h5");
-    let out = output(
-        dir.path(),
-        &[
-            "simulate",
-            "--config",
-            &cfg,
-            "--model",
-            "ddc",
-            "--profile",
-            &prof,
-            "--out",
-            run.to_str().unwrap(),
-        ],
-    );
+    let out = simulate_ddc_profile(dir.path(), &cfg, &[], &prof, &run);
     assert!(
         out.status.success(),
         "{}",
@@ -145,22 +153,8 @@ fn a_profile_torque_above_the_map_is_refused_or_clamped_with_a_warning() {
         .write(&map)
         .unwrap();
     let run = dir.path().join("run.h5");
-    let out = output(
-        dir.path(),
-        &[
-            "simulate",
-            "--config",
-            &clamped,
-            "--maps",
-            map.to_str().unwrap(),
-            "--model",
-            "ddc",
-            "--profile",
-            &prof,
-            "--out",
-            run.to_str().unwrap(),
-        ],
-    );
+    let maps = ["--maps", map.to_str().unwrap()];
+    let out = simulate_ddc_profile(dir.path(), &clamped, &maps, &prof, &run);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(

@@ -32,6 +32,15 @@ fn tiny() -> Config {
     c
 }
 
+/// The Hertz model's pair law of case `cs` with Coulomb friction `mu`.
+fn hertz_law(cs: &CaseSetup, mu: f64) -> HertzLaw {
+    HertzLaw {
+        table: cs.table.clone(),
+        hertz_n_per_m: cs.structure.hertz_n_per_m,
+        mu,
+    }
+}
+
 fn point(t_s: f64, speed_rpm: f64, torque_n_m: f64) -> ProfilePoint {
     ProfilePoint {
         t_s,
@@ -48,12 +57,7 @@ fn energy_terms(cfg: &Config, profile: &Profile, steps_per_mesh: usize) -> [f64;
     cfg.simulation.steps_per_mesh = steps_per_mesh;
     let cs = CaseSetup::new(&cfg).unwrap();
     let dt = profile_settings(&cfg, profile).dt_s();
-    let law = HertzLaw {
-        table: cs.table.clone(),
-        hertz_n_per_m: cs.structure.hertz_n_per_m,
-        mu: cfg.dynamics.dry_friction_coefficient,
-    };
-    let mut mesh = cs.mesh(&cfg, law);
+    let mut mesh = cs.mesh(&cfg, hertz_law(&cs, cfg.dynamics.dry_friction_coefficient));
     mesh.follow(Arc::new(profile.clone()));
     let mut plant = cs.plant.clone();
     let mut drive = ProfileDrive::new(profile, &plant);
@@ -189,11 +193,7 @@ fn slow_torque_ramp_tracks_the_static_load_sharing() {
     let sim = simulate_profile(&cfg, None, Arc::new(p.clone()), |_, _| {}).unwrap();
     let r = &sim.record;
     let cs = CaseSetup::new(&cfg).unwrap();
-    let law = HertzLaw {
-        table: cs.table.clone(),
-        hertz_n_per_m: cs.structure.hertz_n_per_m,
-        mu: 0.0,
-    };
+    let law = hertz_law(&cs, 0.0);
     let r_bp = cs.pair.pinion.base_m;
     // A pair entering or leaving changes the mesh stiffness by a step, at any speed, and the
     // modes ring after it, longest those of the bearings (damping ratio 0.02): the comparison
