@@ -15,6 +15,7 @@
 pub mod analysis;
 pub mod config;
 pub mod contact;
+pub mod dataset;
 pub mod dynamics;
 pub mod ehl;
 pub mod error;

@@ -105,6 +105,15 @@ fn bessel_i0(x: f64) -> f64 {
     sum
 }
 
+/// Half the span T_h (s) of the anti-aliasing filter at output rate `rate_hz` (Kaiser's
+/// length estimate for [`ATTENUATION_DB`] over the transition band from [`PASSBAND_FRACTION`]
+/// to [`STOPBAND_FRACTION`] of the rate): the time a record loses at each end.
+pub fn half_span_s(rate_hz: f64) -> f64 {
+    let df = (STOPBAND_FRACTION - PASSBAND_FRACTION) * rate_hz;
+    // the span first, then halved (exact): the span Resampler reports is twice this, bit for bit
+    0.5 * ((ATTENUATION_DB - 7.95) / (2.285 * std::f64::consts::TAU * df))
+}
+
 /// Resampler from a uniform input grid (t0 + n dt, n < n_in) to the DAQ grid k / fs.
 #[derive(Debug, Clone)]
 pub struct Resampler {
@@ -134,9 +143,8 @@ impl Resampler {
                 input_rate_hz,
             });
         }
-        let df = (STOPBAND_FRACTION - PASSBAND_FRACTION) * rate_hz;
-        let span_s = (ATTENUATION_DB - 7.95) / (2.285 * std::f64::consts::TAU * df);
-        let half_span_s = 0.5 * span_s;
+        let half_span_s = half_span_s(rate_hz);
+        let span_s = 2.0 * half_span_s;
         let duration_s = n_in.saturating_sub(1) as f64 * dt_s;
         let t_end = t0_s + duration_s;
         let k0 = ((t0_s + half_span_s) * rate_hz).ceil() as i64;
@@ -235,6 +243,7 @@ impl Resampler {
             .map(|_| Vec::with_capacity(self.n_out))
             .collect();
         let mut w: Vec<f64> = Vec::new();
+        let mut acc = vec![0.0; channels.len()];
         for k in 0..self.n_out {
             let t = (self.k0 + k as i64) as f64 / self.fs;
             let lo = ((t - self.half_span_s - self.t0) / self.dt).ceil().max(0.0) as usize;
@@ -248,9 +257,17 @@ impl Resampler {
                 w.push(h);
                 sum += h;
             }
-            for (c, o) in channels.iter().zip(out.iter_mut()) {
-                let y: f64 = c[lo..=hi].iter().zip(&w).map(|(x, h)| x * h).sum();
-                o.push(y / sum);
+            // taps outer, channels inner: one independent accumulator per channel (the adds
+            // of a channel no longer wait for each other), each channel still summed in tap
+            // order from -0.0 as `Iterator::sum` does, so the numbers are the same bits
+            acc.fill(-0.0);
+            for (n, h) in (lo..=hi).zip(&w) {
+                for (a, c) in acc.iter_mut().zip(channels) {
+                    *a += c[n] * h;
+                }
+            }
+            for (a, o) in acc.iter().zip(out.iter_mut()) {
+                o.push(a / sum);
             }
         }
         Ok(out)

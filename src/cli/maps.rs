@@ -146,7 +146,7 @@ pub fn load_or_build_map(
     Ok((m, path))
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize)> {
+pub(super) fn parse_shard(s: &str) -> Result<(usize, usize)> {
     let (i, n) = s
         .split_once('/')
         .context("--shard must look like I/N, e.g. 2/8")?;
@@ -172,7 +172,7 @@ static STOP_ARMED: OnceLock<Arc<AtomicBool>> = OnceLock::new();
 /// The stop flag of `maps build`, with the handlers installed on first use: the first
 /// SIGINT/SIGTERM during a build sets it (the build writes its checkpoint and exits), a
 /// second one, or one after the build, terminates as usual.
-fn stop_signal() -> &'static Arc<AtomicUsize> {
+pub(super) fn stop_signal() -> &'static Arc<AtomicUsize> {
     STOP_SIGNAL.get_or_init(|| {
         let flag = Arc::new(AtomicUsize::new(0));
         let armed = STOP_ARMED
@@ -192,7 +192,7 @@ fn stop_signal() -> &'static Arc<AtomicUsize> {
 }
 
 /// Dropped when a build ends, however it ends: signals terminate the process again.
-struct RestoreSignals;
+pub(super) struct RestoreSignals;
 
 impl Drop for RestoreSignals {
     fn drop(&mut self) {

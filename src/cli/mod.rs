@@ -2,10 +2,12 @@
 //! library returns typed errors.
 
 mod check;
+mod dataset;
 mod ehl;
 pub mod maps;
 mod modes;
 mod plot;
+mod progress;
 mod reproduce;
 mod sensitivity;
 mod simulate;
@@ -157,6 +159,9 @@ enum Command {
     Simulate(simulate::Args),
     /// The surrogate against the fully coupled model (EHL solved in every step) over one window.
     Check(check::Args),
+    /// Labelled runs over a grid of cracks, speeds or profiles, torques, models and noise
+    /// seeds for fault-diagnosis research (resumable, shardable; docs/dataset.md).
+    Dataset(dataset::Args),
     /// Natural frequencies and mode shapes of the linearised model.
     Modes(modes::Args),
     /// Condition indicators against crack severity per model (paper figure 9).
@@ -186,6 +191,7 @@ pub fn run() -> Result<()> {
         Command::Maps(c) => maps::run(c),
         Command::Simulate(a) => simulate::run(a),
         Command::Check(a) => check::run(a),
+        Command::Dataset(a) => dataset::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Spectrum(a) => spectrum::run(a),
