@@ -4,11 +4,14 @@
 # one-node cluster whose configuration, state and logs live in a scratch folder, submits
 # `maps build --shard I/N` as a job array on configs/tiny.toml, waits, merges, and checks
 # that the merged map equals a single-machine build of the same configuration bit for bit
-# (every dataset; the attributes that differ are printed and must be build metadata only).
+# (every dataset; the attributes that differ are printed and must be build metadata only);
+# then `dataset --shard I/N` as a second array on the merged map, `dataset merge`, and checks
+# that the merged index lists every run of the spec once and that the index and every run
+# file equal a single-machine `dataset` run of the same spec.
 # Stops the daemons it started on exit, whatever happens.
 #
-# The job script is not written here: it is read from the README (between the
-# `slurm-job` markers), so the README shows exactly what this test runs.
+# The job scripts are not written here: they are read from the README (between the
+# `slurm-job` and `slurm-dataset-job` markers), so the README shows exactly what this test runs.
 #
 # Usage: scripts/slurm-smoke.sh   (from .ci/run after the test suite; needs root, apt-get,
 # python3 with h5py; uses target/release/tribogear, or $TRIBOGEAR_BIN)
@@ -119,11 +122,6 @@ say "sbatch --wait (an array of $SHARDS tasks: maps build --shard I/$SHARDS)"
 timeout 240 sbatch --wait "$JOB"
 [ "$(ls shards/map.shard-*.h5 | wc -l)" -eq "$SHARDS" ] || { say "not $SHARDS shard files"; exit 1; }
 
-# -- dataset --shard: a second job array, once `tribogear dataset` exists (issue 15) -------
-# TODO(dataset): submit `tribogear dataset --spec SPEC --out data --shard I/N` as another
-# array here, wait, run `tribogear dataset merge`, and check that the merged index lists
-# every run of the spec exactly once.
-
 # -- merge and compare with a single-machine build ---------------------------------------
 tribogear maps merge shards/map.shard-*.h5 --out maps/merged.h5
 tribogear maps build --config "$CONFIG" --out maps/single.h5 >/dev/null 2>&1
@@ -150,5 +148,52 @@ for n in ["/"] + names:
 assert set(differ) <= {"/@created_unix_s", "/@build_wall_s"}, differ
 print(f"merged == single build: {len(datasets)} datasets bit for bit; "
       f"attributes that differ: {', '.join(differ) or 'none'}")
+EOF
+# -- dataset --shard: the README's second job script as another array, merged, compared ----
+DJOB=$WORK/job/dataset-shards.sh
+awk '/<!-- slurm-dataset-job -->/{on=1; next} /<!-- \/slurm-dataset-job -->/{on=0} on && !/^ *```/' \
+  "$REPO/README.md" >"$DJOB"
+grep -q 'tribogear dataset' "$DJOB" || { say "no job script between the README's slurm-dataset-job markers"; exit 1; }
+SPEC=$WORK/job/smoke-dataset.toml
+cat >"$SPEC" <<EOF
+# 2 models x 2 cracks x 3 windows x 2 noise seeds = 24 runs of 4 simulations
+config = "$CONFIG"
+maps = "maps/merged.h5"
+[grid]
+models = ["ddc", "hertz"]
+cracks = [0.0, 0.7]
+noise_seeds = [1, 2]
+repeats = 3
+[window]
+revolutions = 1.0
+[output]
+sample_rate_hz = 20000.0
+noise_snr_db = 30.0
+EOF
+DATASET=$WORK/job/dataset
+export SPEC DATASET
+DSHARDS=$(sed -n 's/^#SBATCH --array=1-\([0-9]*\)$/\1/p' "$DJOB")
+say "sbatch --wait (an array of $DSHARDS tasks: dataset --shard I/$DSHARDS)"
+timeout 240 sbatch --wait "$DJOB"
+[ "$(ls "$DATASET"/index.shard-*-of-"$DSHARDS".csv | wc -l)" -eq "$DSHARDS" ] || { say "not $DSHARDS shard indexes"; exit 1; }
+tribogear dataset merge "$DATASET"
+tribogear dataset --spec "$SPEC" --out "$WORK/job/dataset-single" >/dev/null 2>&1
+python3 - "$DATASET" "$WORK/job/dataset-single" <<'EOF'
+import sys, json, os
+merged, single = sys.argv[1:3]
+rows = lambda d: [l for l in open(os.path.join(d, "index.csv")) if not l.startswith("#")]
+m, s = rows(merged), rows(single)
+runs = json.load(open(os.path.join(merged, "manifest.json")))["runs"]
+assert len(m) == runs + 1, f"merged index: {len(m) - 1} rows, the grid {runs} runs"
+assert m == s, "merged index rows differ from the single-machine run's"
+numbers = sorted(int(l.split(",")[0]) for l in m[1:])
+assert numbers == list(range(runs)), "every run exactly once"
+for line in m[1:]:
+    f = line.split(",")[1]
+    a, b = (open(os.path.join(d, f), "rb").read() for d in (merged, single))
+    assert a == b, f"{f} differs from the single-machine run's"
+sims = len(set(l.split(",")[3] for l in m[1:]))
+print(f"dataset: {runs} runs of {sims} simulations; merged index == single-machine index, "
+      "every run file byte for byte")
 EOF
 say "ok"

@@ -5,7 +5,8 @@
 //! The pandas half needs `python3` with pandas (`pip install pandas`). Without it that half
 //! prints "skipped" to stderr, unless `TRIBOGEAR_REQUIRE_H5PY=1` (CI sets it), in which case
 //! it fails. `TRIBOGEAR_PYTHON` overrides the interpreter. `reproduce`'s `data/sweep.csv` is
-//! checked in tests/cli_reproduce_check.rs (the same writer as `sweep --out`).
+//! checked in tests/cli_reproduce_check.rs (the same writer as `sweep --out`); the dataset
+//! index here, its merge of shards in tests/dataset.rs.
 
 mod common;
 
@@ -73,6 +74,16 @@ fn write_every_kind(dir: &Path) -> Vec<(&'static str, PathBuf)> {
     run(&["stiffness", "--config", TINY, "--out", &s(&stiff)]);
     run(&["ehl", "--config", TINY, "--out", &s(&ehl)]);
     run(&["ehl", "--config", TINY, "--dry", "--out", &s(&dry)]);
+    let ds_spec = p("spec.toml");
+    std::fs::write(
+        &ds_spec,
+        format!(
+            "config = {TINY:?}\n[grid]\nmodels = [\"hertz\"]\ncracks = [0.0, 0.7]\nrepeats = 2\n\
+             [output]\nsample_rate_hz = 20000.0\n"
+        ),
+    )
+    .unwrap();
+    run(&["dataset", "--spec", &s(&ds_spec), "--out", &s(&p("ds"))]);
     vec![
         ("run", run_csv),
         ("spectrum", spec),
@@ -82,6 +93,7 @@ fn write_every_kind(dir: &Path) -> Vec<(&'static str, PathBuf)> {
         ("stiffness", stiff),
         ("ehl", ehl),
         ("dry", dry),
+        ("dataset index", p("ds/index.csv")),
     ]
 }
 
@@ -121,7 +133,16 @@ fn every_csv_starts_with_the_same_provenance_keys_and_pandas_reads_it() {
         let cfg = tribogear::config::Config::from_toml_str(get("config_toml"), kind).unwrap();
         assert_eq!(&cfg.hash_hex(), get("config_hash"), "{kind}");
         // (the run and its spectra ran a changed model and length, a config of their own)
-        if ["sweep", "merged sweep", "stiffness", "ehl", "dry"].contains(kind) {
+        if [
+            "sweep",
+            "merged sweep",
+            "stiffness",
+            "ehl",
+            "dry",
+            "dataset index",
+        ]
+        .contains(kind)
+        {
             assert_eq!(get("config_hash"), &tiny_hash, "{kind}: the tiny config");
         }
         // the units line names every column of the header row, in order
@@ -215,4 +236,18 @@ fn every_csv_starts_with_the_same_provenance_keys_and_pandas_reads_it() {
     assert_eq!(v["rows"].as_u64(), ehl["nodes"].as_u64());
     let v = read(&files[7].1, "gap_m", 0);
     assert_eq!(cols(&v), ["x_m", "p_pa", "gap_m"]);
+    // the dataset index: its columns, and run 3's start time is its file's first sample
+    let v = read(&files[8].1, "t_start_s", 3);
+    let names: Vec<&str> = tribogear::dataset::index::COLUMNS
+        .iter()
+        .map(|c| c.0)
+        .collect();
+    assert_eq!(cols(&v), names);
+    assert_eq!(v["rows"], 4);
+    let run3 =
+        tribogear::io::h5::H5Reader::open(&dir.path().join("ds/runs/run-000003.h5")).unwrap();
+    assert_eq!(
+        v["value"].as_f64().unwrap(),
+        run3.dataset_f64("time").unwrap().0[0]
+    );
 }

@@ -1,5 +1,5 @@
-//! Every HDF5 file kind the program writes (run file, profile run file, check file, map,
-//! shard map) opens with `xarray.open_dataset(path, engine="h5netcdf")` with named
+//! Every HDF5 file kind the program writes (run file, profile run file, run file with a
+//! `daq/` group, check file, map, shard map, dataset run file) opens with `xarray.open_dataset(path, engine="h5netcdf")` with named
 //! dimensions and coordinates, `units` and `long_name` on every variable, and the values
 //! h5py reads (docs/schema.md).
 //!
@@ -108,8 +108,31 @@ def contact_map():
     fail = xr.open_dataset(path, engine="h5netcdf", group="failures")
     need(fail["index"].dims == ("index",), f"failures/index dims {fail['index'].dims}")
 
+def series(group):
+    """A group of 1-D channels over its own `time` coordinate (a run file's daq/ group, a
+    dataset run file): every variable over `time`, values as h5py reads them."""
+    g = f[group] if group else f
+    ds = xr.open_dataset(path, engine="h5netcdf", group=group or None)
+    n = g["time"].shape[0]
+    need(dict(ds.sizes) == {"time": n}, f"{group}: sizes {dict(ds.sizes)}")
+    need(list(ds.indexes) == ["time"], f"{group}: indexes {list(ds.indexes)}")
+    need(np.array_equal(ds["time"].values, g["time"][()]), f"{group}: time values")
+    names = [k for k in g.keys() if k != "time"]
+    need(set(ds.data_vars) == set(names), f"{group}: variables {sorted(ds.data_vars)}")
+    need(len(names) >= 5, f"{group}: only {names}")
+    for name in names:
+        need(ds[name].dims == ("time",), f"{group}{name}: dims {ds[name].dims}")
+        need(np.array_equal(ds[name].values, g[name][()]), f"{group}{name}: values")
+    need(ds["dte"].attrs["units"] == "m", f"{group}: dte units")
+    cf(ds, group)
+
 if kind == "run":
     record("", False)
+elif kind == "daq":
+    record("", False)
+    series("daq")
+elif kind == "dataset":
+    series("")
 elif kind == "profile":
     record("", True)
 elif kind == "check":
@@ -165,7 +188,7 @@ fn every_file_kind_opens_in_xarray_with_named_dimensions_and_cf_attributes() {
     check_opens("map", &p("shard.h5"));
     let map = s("map.h5");
     let profile = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/profiles/run-up.toml");
-    let cases: [(&str, &str, &[&str]); 3] = [
+    let cases: [(&str, &str, &[&str]); 4] = [
         ("run", "simulate", &["--revolutions", "1"]),
         (
             "profile",
@@ -173,6 +196,11 @@ fn every_file_kind_opens_in_xarray_with_named_dimensions_and_cf_attributes() {
             &["--model", "ddc", "--profile", profile],
         ),
         ("check", "check", &["--cycles", "1"]),
+        (
+            "daq",
+            "simulate",
+            &["--sample-rate", "20000", "--noise-snr-db", "30"],
+        ),
     ];
     for (kind, command, extra) in cases {
         let out = s(&format!("{kind}.h5"));
@@ -181,4 +209,22 @@ fn every_file_kind_opens_in_xarray_with_named_dimensions_and_cf_attributes() {
         run(&args);
         check_opens(kind, &p(&format!("{kind}.h5")));
     }
+    // a dataset run file (tribogear dataset)
+    let spec = p("spec.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "config = {TINY:?}\nmaps = {map:?}\n[grid]\nmodels = [\"ddc\"]\ncracks = [0.7]\n\
+             noise_seeds = [3]\n[output]\nsample_rate_hz = 20000.0\nnoise_snr_db = 30.0\n"
+        ),
+    )
+    .unwrap();
+    run(&[
+        "dataset",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        &s("dataset"),
+    ]);
+    check_opens("dataset", &p("dataset/runs/run-000000.h5"));
 }
