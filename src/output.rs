@@ -544,7 +544,8 @@ pub fn write_check_h5(
     w.write_atomic(path)
 }
 
-/// Columns of the run CSV with their units (docs/schema.md, "Run CSV").
+/// The first columns of the run CSV with their units (docs/schema.md, "Run CSV"): the
+/// record's own series; [`simulation_csv`] appends the sensor channels.
 pub const SIMULATION_CSV_COLUMNS: [(&str, &str); 21] = [
     ("t_s", "s"),
     ("theta_p_rad", "rad"),
@@ -569,11 +570,52 @@ pub const SIMULATION_CSV_COLUMNS: [(&str, &str); 21] = [
     ("ldf2", "1"),
 ];
 
-/// CSV of the recorded window (one row per step) after the provenance `header`.
+/// The CSV column suffix of a UDUNITS unit (`m/s^2` -> `m_per_s2`, `N` -> `n`).
+fn unit_suffix(units: &str) -> String {
+    units
+        .to_lowercase()
+        .replace("/", "_per_")
+        .replace("^", "")
+        .replace(' ', "_")
+}
+
+/// CSV of the recorded window (one row per step) after the provenance `header`: the
+/// [`SIMULATION_CSV_COLUMNS`], then the sensor channels of the run file (velocities,
+/// accelerations, housing accelerations, bearing forces; [`motion_channels`],
+/// [`bearing_channels`]) and a profile run's speed, torque and shaft angle, each column
+/// name ending in its unit.
 pub fn simulation_csv(header: &CsvHeader, sim: &Simulation) -> String {
     use std::fmt::Write as _;
     let r = &sim.record;
-    let mut out = header.render(&SIMULATION_CSV_COLUMNS);
+    let mut extra: Vec<Channel> = motion_channels(r);
+    extra.extend(bearing_channels(r, &sim.plant));
+    if !r.speed_rpm.is_empty() {
+        for (name, units, v) in [
+            ("speed", "rpm", &r.speed_rpm),
+            ("torque", "N m", &r.torque_n_m),
+            ("shaft_angle", "rad", &r.shaft_angle_rad),
+        ] {
+            extra.push(Channel {
+                name: name.into(),
+                units,
+                long_name: String::new(),
+                values: v.clone(),
+                measured: false,
+            });
+        }
+    }
+    let names: Vec<String> = extra
+        .iter()
+        .map(|c| format!("{}_{}", c.name, unit_suffix(c.units)))
+        .collect();
+    let mut columns: Vec<(&str, &str)> = SIMULATION_CSV_COLUMNS.to_vec();
+    columns.extend(
+        names
+            .iter()
+            .map(String::as_str)
+            .zip(extra.iter().map(|c| c.units)),
+    );
+    let mut out = header.render(&columns);
     for i in 0..r.t.len() {
         let q = r.q[i];
         let _ = write!(out, "{:.9e}", r.t[i]);
@@ -586,6 +628,7 @@ pub fn simulation_csv(header: &CsvHeader, sim: &Simulation) -> String {
             .chain(r.s[i].iter())
             .chain(r.pair_stiffness[i].iter())
             .chain(r.ldf[i].iter())
+            .chain(extra.iter().map(|c| &c.values[i]))
         {
             let _ = write!(out, ",{v:.9e}");
         }

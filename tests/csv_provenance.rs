@@ -191,8 +191,16 @@ fn every_csv_starts_with_the_same_provenance_keys_and_pandas_reads_it() {
     let h5 = tribogear::io::h5::H5Reader::open(&dir.path().join("run.h5")).unwrap();
     let (dte, _) = h5.dataset_f64("dte").unwrap();
     let v = read(&files[0].1, "dte_m", 7);
-    assert_eq!(cols(&v).len(), 21);
+    // the record's 21 series, then 6 velocities, 6 accelerations, 4 housing accelerations
+    // and 4 bearing forces
+    assert_eq!(cols(&v).len(), 41);
     assert_eq!(cols(&v)[0], "t_s");
+    let (acc, _) = h5.dataset_f64("housing_acc_p_z").unwrap();
+    let a = read(&files[0].1, "housing_acc_p_z_m_per_s2", 7);
+    assert!((a["value"].as_f64().unwrap() - acc[7]).abs() <= 1e-8 * acc[7].abs());
+    let (fb, _) = h5.dataset_f64("bearing_force_g_x").unwrap();
+    let b = read(&files[0].1, "bearing_force_g_x_n", 7);
+    assert!((b["value"].as_f64().unwrap() - fb[7]).abs() <= 1e-8 * fb[7].abs());
     assert_eq!(v["rows"].as_u64().unwrap() as usize, dte.len());
     assert!((v["value"].as_f64().unwrap() - dte[7]).abs() <= 1e-8 * dte[7].abs());
 
