@@ -391,6 +391,46 @@ fn index_resume_after_kill_and_shard_merge() {
     }
     assert_eq!(index(&killed), rows);
     assert_eq!(files_of(&killed, &rows), reference);
+    // SIGINT: the simulations running finish, exit 130 naming how to resume, no index
+    let stopped = dir.path().join("stopped");
+    let child = std::process::Command::new(assert_cmd::cargo::cargo_bin("tribogear"))
+        .args([
+            "dataset",
+            "--spec",
+            s,
+            "--out",
+            stopped.to_str().unwrap(),
+            "--threads",
+            "1",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let n = || {
+        std::fs::read_dir(stopped.join("runs"))
+            .map(|d| d.count())
+            .unwrap_or(0)
+    };
+    while n() < 4 && t0.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("interrupted") && err.contains("resume"),
+        "{err}"
+    );
+    assert!(!stopped.join("index.csv").exists());
+    assert!(n() % 4 == 0, "whole simulations written: {}", n());
+    dataset(&["--spec", s, "--out", stopped.to_str().unwrap()]);
+    assert_eq!(index(&stopped), rows);
     // a third call redoes nothing
     let rep = dataset(&["--spec", s, "--out", killed.to_str().unwrap()]);
     assert_eq!(rep["runs_written"], 0);

@@ -219,7 +219,6 @@ impl std::fmt::Display for Interrupted {
 
 impl std::error::Error for Interrupted {}
 
-/// Load the configuration file, or the built-in paper case when none is given.
 /// Read an operating profile: CSV (`.csv`: `t_s,speed_rpm,torque_n_m`) or TOML (`[[point]]`).
 pub fn load_profile(path: &Path) -> Result<std::sync::Arc<tribogear::dynamics::profile::Profile>> {
     use tribogear::dynamics::profile::Profile;
@@ -246,12 +245,9 @@ pub fn fit_profile(
 ) -> Result<Config> {
     let pair = tribogear::geometry::GearPair::from_config(cfg)?;
     let range = if cfg.simulation.model == ContactModel::Tdc {
-        cfg.maps
-            .speeds_rpm
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                (lo.min(v), hi.max(v))
-            })
+        // the axis is validated strictly increasing and non-empty
+        let speeds = &cfg.maps.speeds_rpm;
+        (speeds[0], speeds[speeds.len() - 1])
     } else {
         (0.0, f64::INFINITY)
     };
@@ -268,6 +264,7 @@ pub fn fit_profile(
     Ok(at_start)
 }
 
+/// Load the configuration file, or the built-in paper case when none is given.
 pub fn load_config(path: Option<&Path>) -> Result<Config> {
     match path {
         None => Ok(Config::paper()),
