@@ -8,7 +8,6 @@
 pub mod report;
 pub mod sweep;
 
-use crate::analysis::indicators::Indicators;
 use crate::analysis::spectrum::{amplitude_spectrum, Spectrum};
 use crate::config::{Config, ContactModel, LimitLineShape, SeverityReference};
 use crate::dynamics::case::{simulate, static_mesh_stiffness, CaseError};
@@ -16,6 +15,7 @@ use crate::dynamics::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::dynamics::run::Record;
 use crate::geometry::GearPair;
 use crate::maps::ContactMap;
+use crate::output::Summary;
 use serde::Serialize;
 
 /// Crack severities a finding is judged on.
@@ -111,15 +111,9 @@ pub struct RunIndicators {
     pub model: ContactModel,
     /// Crack severity.
     pub crack: f64,
-    /// DTE (m).
-    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
-    pub dte: Indicators,
-    /// Pinion LOA displacement (m).
-    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
-    pub z_p: Indicators,
-    /// Pinion OLOA displacement (m).
-    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
-    pub x_p: Indicators,
+    /// DTE, z_p and x_p indicators (m; JSON keys `dte`, `z_p`, `x_p` as before).
+    #[serde(flatten)]
+    pub summary: Summary,
     /// Cracked tooth in its second double-contact zone: mean central film (m) and mean |mu|.
     pub second_dtc_film_m: f64,
     /// See `second_dtc_film_m`.
@@ -184,9 +178,7 @@ pub fn findings(cfg: &Config, map: &ContactMap) -> Result<Findings, CaseError> {
             runs.push(RunIndicators {
                 model,
                 crack,
-                dte: Indicators::of(&r.dte),
-                z_p: Indicators::of(&r.coordinate(2)),
-                x_p: Indicators::of(&r.coordinate(4)),
+                summary: Summary::of_record(r),
                 second_dtc_film_m: film,
                 second_dtc_mu: mu,
             });
@@ -230,13 +222,13 @@ pub fn findings(cfg: &Config, map: &ContactMap) -> Result<Findings, CaseError> {
         }
     }
     let holds = vec![
-        t7.dte.peak_to_peak < d7.dte.peak_to_peak,
-        rises(ContactModel::Tdc, &|r| r.dte.rms),
-        rises(ContactModel::Ddc, &|r| r.dte.rms),
-        rises(ContactModel::Tdc, &|r| r.dte.kurtosis),
-        rises(ContactModel::Ddc, &|r| r.dte.kurtosis),
-        t7.x_p.rms > d7.x_p.rms,
-        t7.x_p.kurtosis > d7.x_p.kurtosis,
+        t7.summary.dte.peak_to_peak < d7.summary.dte.peak_to_peak,
+        rises(ContactModel::Tdc, &|r| r.summary.dte.rms),
+        rises(ContactModel::Ddc, &|r| r.summary.dte.rms),
+        rises(ContactModel::Tdc, &|r| r.summary.dte.kurtosis),
+        rises(ContactModel::Ddc, &|r| r.summary.dte.kurtosis),
+        t7.summary.x_p.rms > d7.summary.x_p.rms,
+        t7.summary.x_p.kurtosis > d7.summary.x_p.kurtosis,
         best.is_some(),
         t7.second_dtc_film_m > t0.second_dtc_film_m && t7.second_dtc_mu < t0.second_dtc_mu,
     ];
@@ -411,7 +403,7 @@ pub fn sensitivity<E: From<CaseError>>(
                 f.runs
                     .iter()
                     .find(|r| r.model == m && r.crack == 0.7)
-                    .map_or(f64::NAN, |r| r.dte.rms)
+                    .map_or(f64::NAN, |r| r.summary.dte.rms)
             };
             res.tdc_dte_rms_70_m.push(rms(ContactModel::Tdc));
             res.ddc_dte_rms_70_m.push(rms(ContactModel::Ddc));

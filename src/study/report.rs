@@ -61,15 +61,9 @@ pub struct ModelRun {
     pub model: ContactModel,
     /// Crack severity.
     pub crack: f64,
-    /// DTE (m).
-    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
-    pub dte: Indicators,
-    /// Pinion LOA displacement (m).
-    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
-    pub z_p: Indicators,
-    /// Pinion OLOA displacement (m).
-    #[serde(serialize_with = "crate::analysis::indicators::serialize_m")]
-    pub x_p: Indicators,
+    /// DTE, z_p and x_p indicators (m; JSON keys `dte`, `z_p`, `x_p` as before).
+    #[serde(flatten)]
+    pub summary: Summary,
     /// amplitudes of the first four mesh harmonics of the DTE (m)
     pub mesh_harmonics_m: [f64; 4],
     /// The run's HDF5 file.
@@ -93,9 +87,7 @@ impl ModelRun {
         Self {
             model,
             crack,
-            dte: s.dte,
-            z_p: s.z_p,
-            x_p: s.x_p,
+            summary: s,
             mesh_harmonics_m: [1.0, 2.0, 3.0, 4.0].map(|k| super::amplitude_at(&spec, k * f_mesh)),
             file,
         }
@@ -258,29 +250,29 @@ impl StudySummary {
         o,
         "| DTE peak-to-peak, DDC, {:.0} % crack (fig. 6) | {PAPER_P2P_DDC_UM} um | {:.2} um | {:+.0} % |",
         worst * 100.0,
-        um(ddc.dte.peak_to_peak),
-        (um(ddc.dte.peak_to_peak) / PAPER_P2P_DDC_UM - 1.0) * 100.0
+        um(ddc.summary.dte.peak_to_peak),
+        (um(ddc.summary.dte.peak_to_peak) / PAPER_P2P_DDC_UM - 1.0) * 100.0
     );
         let _ = writeln!(
         o,
         "| DTE peak-to-peak, TDC, {:.0} % crack (fig. 6) | {PAPER_P2P_TDC_UM} um | {:.2} um | {:+.0} % |",
         worst * 100.0,
-        um(tdc.dte.peak_to_peak),
-        (um(tdc.dte.peak_to_peak) / PAPER_P2P_TDC_UM - 1.0) * 100.0
+        um(tdc.summary.dte.peak_to_peak),
+        (um(tdc.summary.dte.peak_to_peak) / PAPER_P2P_TDC_UM - 1.0) * 100.0
     );
         let _ = writeln!(
             o,
             "| TDC peak-to-peak below DDC's | 42.25 < 44.29 um | {:.2} vs {:.2} um | {} |",
-            um(tdc.dte.peak_to_peak),
-            um(ddc.dte.peak_to_peak),
-            yes(tdc.dte.peak_to_peak < ddc.dte.peak_to_peak)
+            um(tdc.summary.dte.peak_to_peak),
+            um(ddc.summary.dte.peak_to_peak),
+            yes(tdc.summary.dte.peak_to_peak < ddc.summary.dte.peak_to_peak)
         );
         let _ = writeln!(
         o,
         "| TDC waveform shifted down against DDC (film reduces the backlash) | qualitative | mean DTE {:.3} vs {:.3} um | {} |",
-        um(tdc.dte.mean),
-        um(ddc.dte.mean),
-        yes(tdc.dte.mean < ddc.dte.mean)
+        um(tdc.summary.dte.mean),
+        um(ddc.summary.dte.mean),
+        yes(tdc.summary.dte.mean < ddc.summary.dte.mean)
     );
         let harm = (0..4).all(|k| tdc.mesh_harmonics_m[k] < ddc.mesh_harmonics_m[k]);
         let _ = writeln!(
@@ -394,16 +386,16 @@ impl StudySummary {
         "| TDC with the quasi-static squeeze damper instead of the relaxing film, {:.0} % crack: below DDC | TDC < DDC | DTE p2p {:.2} vs {:.2} um, RMS {:.3} vs {:.3} um | {} |",
         worst * 100.0,
         um(q.peak_to_peak),
-        um(ddc.dte.peak_to_peak),
+        um(ddc.summary.dte.peak_to_peak),
         um(q.rms),
-        um(ddc.dte.rms),
-        yes(q.peak_to_peak < ddc.dte.peak_to_peak && q.rms < ddc.dte.rms)
+        um(ddc.summary.dte.rms),
+        yes(q.peak_to_peak < ddc.summary.dte.peak_to_peak && q.rms < ddc.summary.dte.rms)
     );
         let _ = writeln!(
         o,
         "| Traditional model (static-load contact stiffness), {:.0} % crack | not given | DTE p2p {:.2} um | - |",
         worst * 100.0,
-        um(tra.dte.peak_to_peak)
+        um(tra.summary.dte.peak_to_peak)
     );
     }
 
@@ -486,8 +478,8 @@ impl StudySummary {
          paper's lower TDC amplitudes are consistent with a film damping nearer the \
          quasi-static one, or with more structural damping than assumed here.",
         um(q.rms),
-        um(tdc.dte.rms),
-        um(ddc.dte.rms)
+        um(tdc.summary.dte.rms),
+        um(ddc.summary.dte.rms)
     );
     }
 }
