@@ -259,9 +259,7 @@ pub fn fit_profile(
     )? {
         eprintln!("warning: {w}");
     }
-    let mut at_start = cfg.clone();
-    at_start.operating.pinion_speed_rpm = profile.points()[0].speed_rpm;
-    Ok(at_start)
+    Ok(tribogear::dynamics::profile::start_config(cfg, Some(profile)).into_owned())
 }
 
 /// Load the configuration file, or the built-in paper case when none is given.

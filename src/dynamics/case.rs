@@ -316,16 +316,8 @@ fn simulate_with(
     progress: impl FnMut(u64, u64),
 ) -> Result<Simulation, CaseError> {
     // a profile run starts at the profile's first speed (the map law is built there)
-    let at_start;
-    let cfg = match &profile {
-        Some(p) => {
-            let mut c = cfg.clone();
-            c.operating.pinion_speed_rpm = p.points()[0].speed_rpm;
-            at_start = c;
-            &at_start
-        }
-        None => cfg,
-    };
+    let at_start = super::profile::start_config(cfg, profile.as_deref());
+    let cfg: &Config = &at_start;
     let model = cfg.simulation.model;
     let mut cs = CaseSetup::new(cfg)?;
     if let Some(p) = &profile {

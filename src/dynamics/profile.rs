@@ -357,6 +357,22 @@ impl Profile {
     }
 }
 
+/// The configuration a run under `profile` starts from: `cfg` at the profile's first speed
+/// (the map law and the linearisation are built there), or `cfg` itself without a profile.
+pub fn start_config<'a>(
+    cfg: &'a crate::config::Config,
+    profile: Option<&Profile>,
+) -> std::borrow::Cow<'a, crate::config::Config> {
+    match profile {
+        Some(p) => {
+            let mut c = cfg.clone();
+            c.operating.pinion_speed_rpm = p.points()[0].speed_rpm;
+            std::borrow::Cow::Owned(c)
+        }
+        None => std::borrow::Cow::Borrowed(cfg),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

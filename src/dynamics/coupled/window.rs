@@ -50,16 +50,9 @@ impl CheckCase {
             ContactModel::Ddc => false,
             m => return Err(CheckError::Model(m)),
         };
-        let at_start;
-        let cfg = match &profile {
-            Some((p, _)) => {
-                let mut c = cfg.clone();
-                c.operating.pinion_speed_rpm = p.points()[0].speed_rpm;
-                at_start = c;
-                &at_start
-            }
-            None => cfg,
-        };
+        let at_start =
+            crate::dynamics::profile::start_config(cfg, profile.as_ref().map(|(p, _)| &**p));
+        let cfg: &Config = &at_start;
         let mut cs = CaseSetup::new(cfg)?;
         let (warmup, window) = match &profile {
             None => {
