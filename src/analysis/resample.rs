@@ -79,6 +79,8 @@ pub const ATTENUATION_DB: f64 = 80.0;
 /// Kernel table points per output period (linear interpolation in the table: relative error
 /// about (pi / 1024)^2 / 8 ~ 1e-6, far below the 1e-4 stopband).
 const TABLE_PER_UNIT: f64 = 1024.0;
+/// Outputs per tile of [`Resampler::apply`] (its input, transposed, is a few hundred kB).
+const TILE: usize = 256;
 
 /// One-line description of the filter (a file attribute).
 pub fn filter_description() -> String {
@@ -227,6 +229,16 @@ impl Resampler {
         self.table[j] + f * (self.table[j + 1] - self.table[j])
     }
 
+    /// Output `k`'s time (s) and the first and last input sample inside its filter span
+    /// (both non-decreasing in `k`).
+    #[inline]
+    fn taps(&self, k: usize) -> (f64, usize, usize) {
+        let t = (self.k0 + k as i64) as f64 / self.fs;
+        let lo = ((t - self.half_span_s - self.t0) / self.dt).ceil().max(0.0) as usize;
+        let hi = (((t + self.half_span_s - self.t0) / self.dt).floor() as usize).min(self.n_in - 1);
+        (t, lo, hi)
+    }
+
     /// Resample every channel (each of the input grid's length); one output per channel.
     pub fn apply(&self, channels: &[&[f64]]) -> Result<Vec<Vec<f64>>, ResampleError> {
         for (index, c) in channels.iter().enumerate() {
@@ -242,32 +254,47 @@ impl Resampler {
             .iter()
             .map(|_| Vec::with_capacity(self.n_out))
             .collect();
+        let nc = channels.len();
         let mut w: Vec<f64> = Vec::new();
-        let mut acc = vec![0.0; channels.len()];
-        for k in 0..self.n_out {
-            let t = (self.k0 + k as i64) as f64 / self.fs;
-            let lo = ((t - self.half_span_s - self.t0) / self.dt).ceil().max(0.0) as usize;
-            let hi =
-                (((t + self.half_span_s - self.t0) / self.dt).floor() as usize).min(self.n_in - 1);
-            w.clear();
-            let mut sum = 0.0;
-            for n in lo..=hi {
-                let tn = self.t0 + n as f64 * self.dt;
-                let h = self.kernel((t - tn) * self.fs);
-                w.push(h);
-                sum += h;
-            }
-            // taps outer, channels inner: one independent accumulator per channel (the adds
-            // of a channel no longer wait for each other), each channel still summed in tap
-            // order from -0.0 as `Iterator::sum` does, so the numbers are the same bits
-            acc.fill(-0.0);
-            for (n, h) in (lo..=hi).zip(&w) {
-                for (a, c) in acc.iter_mut().zip(channels) {
-                    *a += c[n] * h;
+        let mut acc = vec![0.0; nc];
+        // the input of a tile of TILE outputs, row-major (one row of nc channel values per
+        // input sample), so that the inner loop reads contiguous memory
+        let mut rows: Vec<f64> = Vec::new();
+        for k_first in (0..self.n_out).step_by(TILE) {
+            let k_end = (k_first + TILE).min(self.n_out);
+            let first = self.taps(k_first).1;
+            let last = self.taps(k_end - 1).2;
+            rows.clear();
+            rows.resize((last - first + 1) * nc, 0.0);
+            for (j, c) in channels.iter().enumerate() {
+                for (i, x) in c[first..=last].iter().enumerate() {
+                    rows[i * nc + j] = *x;
                 }
             }
-            for (a, o) in acc.iter().zip(out.iter_mut()) {
-                o.push(a / sum);
+            for k in k_first..k_end {
+                let (t, lo, hi) = self.taps(k);
+                w.clear();
+                let mut sum = 0.0;
+                for n in lo..=hi {
+                    let tn = self.t0 + n as f64 * self.dt;
+                    let h = self.kernel((t - tn) * self.fs);
+                    w.push(h);
+                    sum += h;
+                }
+                // taps outer, channels inner: one independent accumulator per channel (the
+                // adds of a channel do not wait for each other), each channel still summed in
+                // tap order from -0.0 as `Iterator::sum` does, so the numbers are the same bits
+                // as a dot product per channel
+                acc.fill(-0.0);
+                for (n, h) in (lo..=hi).zip(&w) {
+                    let row = &rows[(n - first) * nc..(n - first + 1) * nc];
+                    for (a, x) in acc.iter_mut().zip(row) {
+                        *a += x * h;
+                    }
+                }
+                for (a, o) in acc.iter().zip(out.iter_mut()) {
+                    o.push(a / sum);
+                }
             }
         }
         Ok(out)
