@@ -315,6 +315,12 @@ pub fn bearing_channels(r: &Record, plant: &Plant) -> Vec<Channel> {
         .collect()
 }
 
+/// Channels of [`daq_channels`]: 6 displacements, dte, 6 velocities, 6 accelerations, 4
+/// housing accelerations, 4 bearing forces (measured) and the mesh force (reference).
+pub const DAQ_CHANNELS: usize = 6 + 1 + 6 + 6 + 4 + 4 + 1;
+/// The references [`daq_channels`] adds for a profile run: speed, torque, shaft angle.
+pub const DAQ_PROFILE_CHANNELS: usize = 3;
+
 /// The channels a DAQ records (`daq/` group): the six displacements, dte, velocities,
 /// accelerations, housing accelerations and bearing forces (measured), and the mesh force and
 /// a profile's speed, torque and shaft angle (references, noise-free).

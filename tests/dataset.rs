@@ -317,6 +317,15 @@ fn index_resume_after_kill_and_shard_merge() {
         assert!(whole.join(&r.file).is_file());
     }
     let reference = files_of(&whole, &rows);
+    // the manifest lists every DAQ channel (the default), as the memory budget counts them
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        manifest["channels"].as_array().unwrap().len(),
+        tribogear::output::DAQ_CHANNELS
+    );
+    assert_eq!(manifest["runs"], 32);
 
     // killed mid-way, then resumed
     let killed = dir.path().join("killed");
@@ -493,6 +502,23 @@ fn bad_specs_are_refused_naming_the_key() {
         }
         assert!(!out.join("runs").exists(), "case {i}: nothing runs");
     }
+    // more than the memory budget: refused before anything runs
+    let ok = spec(dir.path(), "ok.toml", CLEAN);
+    let out = dir.path().join("budget");
+    let err = refused(&[
+        "--memory-budget-gib",
+        "0.0001",
+        "dataset",
+        "--spec",
+        ok.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("memory budget") && err.contains("--threads"),
+        "{err}"
+    );
+    assert!(!out.exists());
     // a folder that holds another dataset
     let a = spec(dir.path(), "a.toml", CLEAN);
     let b = spec(

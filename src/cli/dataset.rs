@@ -10,6 +10,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use tribogear::config::ContactModel;
 use tribogear::dataset::{self, Dataset};
+use tribogear::dynamics::run::Record;
+use tribogear::output::{DAQ_CHANNELS, DAQ_PROFILE_CHANNELS};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -139,7 +141,22 @@ pub fn run(a: Args) -> Result<()> {
         eprintln!("warning: {w}");
     }
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
-    check_memory_budget(ds.max_recorded_steps() as f64, threads as f64)?;
+    // each simulation in flight holds its record and a copy of every DAQ channel (the
+    // budget counts steps of Record::BYTES_PER_STEP)
+    let per_step = Record::BYTES_PER_STEP
+        + Record::PROFILE_BYTES_PER_STEP
+        + std::mem::size_of::<f64>() * (DAQ_CHANNELS + DAQ_PROFILE_CHANNELS);
+    check_memory_budget(
+        (threads * ds.max_recorded_steps()) as f64 * per_step as f64
+            / Record::BYTES_PER_STEP as f64,
+        1.0,
+    )
+    .with_context(|| {
+        format!(
+            "dataset: {threads} simulations at a time (--threads), the longest recording {} steps",
+            ds.max_recorded_steps()
+        )
+    })?;
     let stop = stop_signal();
     let _restore = RestoreSignals;
     let progress = Progress::new(&format!("dataset {}", out.display()), "runs");

@@ -13,11 +13,9 @@ use tribogear::config::ContactModel;
 use tribogear::dynamics::case::simulate;
 use tribogear::dynamics::run::{Record, RunSettings};
 
-/// Measured DAQ channels (6 displacements, dte, 6 velocities, 6 accelerations, 4 housing
-/// accelerations, 4 bearing forces) and the mesh force; a profile adds 3.
-const DAQ_CHANNELS: usize = 6 + 1 + 6 + 6 + 4 + 4 + 1;
 use tribogear::output::{
     simulation_csv, write_simulation_daq_h5, write_simulation_h5, DaqOptions, Summary,
+    DAQ_CHANNELS, DAQ_PROFILE_CHANNELS,
 };
 
 #[derive(Debug, clap::Args)]
@@ -174,7 +172,12 @@ pub fn run(a: Args) -> Result<()> {
     let daq = daq_options(&a, dt_s)?;
     // the DAQ group's channels at the full rate (output::daq_channels), then resampled
     let daq_per_step = daq.map_or(0.0, |d| {
-        let channels = (DAQ_CHANNELS + if profile.is_some() { 3 } else { 0 }) as f64;
+        let channels = (DAQ_CHANNELS
+            + if profile.is_some() {
+                DAQ_PROFILE_CHANNELS
+            } else {
+                0
+            }) as f64;
         channels * 8.0 * (1.0 + d.sample_rate_hz * dt_s)
     });
     // the budget counts steps of Record::BYTES_PER_STEP: these steps' bytes in that unit
