@@ -88,6 +88,24 @@ fn interrupted_build_resumes_and_equals_a_single_build() {
             v["quantities"][q]["rms_rel_err"].as_f64().unwrap()
                 <= v["quantities"][q]["max_rel_err"].as_f64().unwrap()
         );
+        // where the largest error is: a (speed, load, position) inside the map's axes
+        let at: Vec<f64> = v["quantities"][q]["worst_at"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let axis = |k: &str| -> (f64, f64) {
+            let a = info["axes"][k].as_array().unwrap();
+            (a[0].as_f64().unwrap(), a[a.len() - 1].as_f64().unwrap())
+        };
+        let inside = |x: f64, (lo, hi): (f64, f64)| lo <= x && x <= hi;
+        assert!(
+            inside(at[0], axis("speed_rpm"))
+                && inside(at[1], axis("load_n"))
+                && inside(at[2], axis("position_m")),
+            "{q}: worst_at {at:?}"
+        );
     }
     simulate_checks(&a, dir.path());
 }

@@ -624,6 +624,8 @@ struct ErrStat {
     /// Samples whose map value, solver value or error is not finite (NaN): failures,
     /// kept out of max and rms.
     non_finite: usize,
+    /// Where the largest error is: (pinion speed rpm, tooth load N, mesh position m).
+    worst_at: [f64; 3],
     #[serde(skip)]
     sum_sq: f64,
     #[serde(skip)]
@@ -637,12 +639,15 @@ struct ErrStat {
 const REL_ERR_FLOOR: f64 = 0.02;
 
 impl ErrStat {
-    fn add(&mut self, approx: f64, exact: f64, scale: f64) {
+    fn add(&mut self, approx: f64, exact: f64, scale: f64, at: [f64; 3]) {
         let e = ((approx - exact) / exact.abs().max(REL_ERR_FLOOR * scale)).abs();
         if !e.is_finite() {
             // f64::max ignores NaN: counted here, or a NaN map would score "no error"
             self.non_finite += 1;
             return;
+        }
+        if e > self.max_rel_err || self.n == 0 {
+            self.worst_at = at;
         }
         self.max_rel_err = self.max_rel_err.max(e);
         self.sum_sq += e * e;
@@ -847,12 +852,12 @@ fn verify_map(
         let mut add = |name: &str, approx: f64, exact: f64, scale: f64| {
             q.entry(name.to_string())
                 .or_default()
-                .add(approx, exact, scale);
+                .add(approx, exact, scale, [rpm, f, s]);
             if off {
                 q_off
                     .entry(name.to_string())
                     .or_default()
-                    .add(approx, exact, scale);
+                    .add(approx, exact, scale, [rpm, f, s]);
             }
         };
         add("h0", m.h0_m, l.h0_m, sc[0]);
