@@ -502,8 +502,36 @@ fn bad_specs_are_refused_naming_the_key() {
         }
         assert!(!out.join("runs").exists(), "case {i}: nothing runs");
     }
-    // more than the memory budget: refused before anything runs
+    // bad options, a missing spec
     let ok = spec(dir.path(), "ok.toml", CLEAN);
+    let o = ok.to_str().unwrap();
+    for (args, want) in [
+        (vec!["dataset"], "--spec FILE is needed"),
+        (
+            vec!["dataset", "--spec", o, "--shard", "0/3"],
+            "--shard 0/3",
+        ),
+        (
+            vec!["dataset", "--spec", o, "--shard", "4/3"],
+            "--shard 4/3",
+        ),
+        (
+            vec!["dataset", "--spec", o, "--threads", "0"],
+            "--threads 0",
+        ),
+        (
+            vec!["dataset", "--spec", "/nonexistent/spec.toml"],
+            "reading /nonexistent/spec.toml",
+        ),
+        (
+            vec!["dataset", "merge", "/nonexistent/dir"],
+            "manifest.json",
+        ),
+    ] {
+        let err = refused(&args);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    // more than the memory budget: refused before anything runs
     let out = dir.path().join("budget");
     let err = refused(&[
         "--memory-budget-gib",

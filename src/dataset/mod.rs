@@ -42,7 +42,7 @@ pub enum DatasetError {
     #[error(transparent)]
     Spec(#[from] SpecError),
     /// Reading an input named by the spec.
-    #[error("reading {path}: {source}")]
+    #[error("reading {path}")]
     Read {
         /// The file.
         path: PathBuf,
