@@ -1063,10 +1063,19 @@ impl PairLaw for MapLaw {
                 let a = &self.nodes[i].arms;
                 (mix(a, 0), mix(a, 1))
             }
-            None => (
-                sp.blend(|i| mix(&self.nodes[i].arms, 0)),
-                sp.blend(|i| mix(&self.nodes[i].arms, 1)),
-            ),
+            None => {
+                // both arms in one pass over the speed nodes, each in the order of
+                // `SpeedWeights::blend` (0 + w_0 x_0 + w_1 x_1 + ..: the same numbers), with the
+                // per-node bilinear interpolation inlined (through `blend` it was a call per
+                // node and quantity, the largest cost of a step between speed nodes)
+                let (mut k1, mut eta) = (0.0, 0.0);
+                for m in 0..sp.n {
+                    let a = &self.nodes[sp.first + m].arms;
+                    k1 += sp.w[m] * mix(a, 0);
+                    eta += sp.w[m] * mix(a, 1);
+                }
+                (k1, eta)
+            }
         };
         Ok(if k1 > 0.0 && eta > 0.0 {
             FilmArm {

@@ -72,10 +72,14 @@ pub struct MapLookup {
     /// d value / du at the nodes, same layout.
     slopes: Vec<[f64; NQ]>,
     /// The load-column Hermite cubics in power form of t:
-    /// coef[((i * np + k) * (nl - 1) + j) * NQ + q] = [c0, c1, c2, c3] with value
+    /// coef[((k * (nl - 1) + j) * NQ + q) * nsc + i] = [c0, c1, c2, c3] with value
     /// c0 + c1 t + c2 t^2 + c3 t^3 on load cell j of position node k at speed node i (the time
-    /// loop's path evaluates them by Horner, no division).
+    /// loop's path evaluates them by Horner, no division). The speed nodes of one cubic are
+    /// adjacent (`nsc` of them: 1 for one speed, else at least four, zeros past the map's last),
+    /// so a blend between speed nodes reads 16 consecutive numbers instead of four rows a
+    /// speed node's table apart.
     coef: Vec<[f64; 4]>,
+    nsc: usize,
     /// 1 / (u[j + 1] - u[j]) per load cell.
     inv_h: Vec<f64>,
     /// The load nodes F_j (N) and 1 / (F_j+1 - F_j) per load cell (1/N).
@@ -96,9 +100,37 @@ pub struct MapLookup {
     axis: SpeedAxis,
     /// Weights at the current speed.
     speed: SpeedWeights,
-    /// Strides of one speed node in `values` and `coef`.
+    /// Stride of one speed node in `values`.
     vstride: usize,
-    cstride: usize,
+    /// Counts the changes of the speed weights: dates the entries of `blend_memo`.
+    epoch: u64,
+    /// Speed-blended cubics that [`Self::some`] computed at the current speed weights, two
+    /// cells per quantity (the two tooth pairs in contact), so that a cell asked again before
+    /// the weights change (a constant speed between nodes, where every step asks again;
+    /// several calls in one step) is not blended again. The numbers are those of the blend
+    /// itself; `set_speed_rpm` invalidates them by advancing `epoch`. Fixed size: no
+    /// allocation in the time loop.
+    blend_memo: [std::cell::Cell<BlendedCell>; 2 * NQ],
+}
+
+/// One remembered speed blend of [`MapLookup::some`]: the cubics of load cell `j` of the
+/// position columns `k` and `k + 1` of one quantity, blended with the weights of `epoch`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BlendedCell {
+    epoch: u64,
+    k: u32,
+    j: u32,
+    c: [[f64; 4]; 2],
+}
+
+impl BlendedCell {
+    /// An entry no epoch matches (epochs start at 1).
+    const EMPTY: Self = Self {
+        epoch: 0,
+        k: 0,
+        j: 0,
+        c: [[0.0; 4]; 2],
+    };
 }
 
 /// Where a speed lies on a map's speed axis and how the nodes are weighted there.
@@ -247,14 +279,28 @@ impl SpeedAxis {
         let xs = &self.x[first..first + m];
         let den = &self.inv_den[first];
         let mut w = [0.0; 4];
-        for (i, wi) in w.iter_mut().enumerate().take(m) {
-            let mut v = den[i];
-            for (k, &xk) in xs.iter().enumerate() {
-                if k != i {
-                    v *= x - xk;
+        if let Ok(xs4) = <&[f64; 4]>::try_from(xs) {
+            // four nodes (every map of four speeds or more): the same products in the same
+            // order as the general loop below, unrolled (it runs at every step of a run-up)
+            for (i, wi) in w.iter_mut().enumerate() {
+                let mut v = den[i];
+                for (k, &xk) in xs4.iter().enumerate() {
+                    if k != i {
+                        v *= x - xk;
+                    }
                 }
+                *wi = v;
             }
-            *wi = v;
+        } else {
+            for (i, wi) in w.iter_mut().enumerate().take(m) {
+                let mut v = den[i];
+                for (k, &xk) in xs.iter().enumerate() {
+                    if k != i {
+                        v *= x - xk;
+                    }
+                }
+                *wi = v;
+            }
         }
         SpeedWeights {
             rpm,
@@ -366,7 +412,7 @@ impl MapLookup {
         }
         let range = (u[0].exp(), u[u.len() - 1].exp());
         let inv_h: Vec<f64> = u.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
-        let mut coef = Vec::with_capacity(ns_alloc * np * (nl - 1) * NQ);
+        let mut coef = vec![[0.0; 4]; ns_alloc * np * (nl - 1) * NQ];
         for i in 0..ns_alloc {
             for k in 0..np {
                 let o = (i * np + k) * nl;
@@ -377,12 +423,12 @@ impl MapLookup {
                     for q in 0..NQ {
                         let (a, b) = (va[q], vb[q]);
                         let (ma, mb) = (sa[q] * h, sb[q] * h);
-                        coef.push([
+                        coef[((k * (nl - 1) + j) * NQ + q) * ns_alloc + i] = [
                             a,
                             ma,
                             3.0 * (b - a) - 2.0 * ma - mb,
                             2.0 * (a - b) + ma + mb,
-                        ]);
+                        ];
                     }
                 }
             }
@@ -392,6 +438,7 @@ impl MapLookup {
         let mut out = Self {
             range,
             coef,
+            nsc: ns_alloc,
             inv_h,
             f_nodes,
             inv_df,
@@ -407,7 +454,8 @@ impl MapLookup {
             speed: SpeedWeights::at_node(axis.nodes_rpm()[0], 0, 0),
             axis,
             vstride: np * nl,
-            cstride: np * (nl - 1) * NQ,
+            epoch: 1,
+            blend_memo: std::array::from_fn(|_| std::cell::Cell::new(BlendedCell::EMPTY)),
         };
         out.set_speed_rpm(speed_rpm)?;
         Ok(out)
@@ -441,6 +489,8 @@ impl MapLookup {
                 min,
                 max,
             })?;
+        // new weights: the remembered blends are of the old ones
+        self.epoch += 1;
         Ok(())
     }
 
@@ -694,6 +744,42 @@ impl MapLookup {
         j
     }
 
+    /// The speed-blended cubics of quantity `q` on load cell `j` of the position columns `k`
+    /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node), from
+    /// `blend_memo` when they were blended at the current weights, else blended (over four
+    /// nodes, the tables are padded: sum_m w_m c_m in the order m = 0..3) and remembered.
+    #[inline(always)]
+    fn blended(&self, k: usize, j: usize, q: usize, c0: usize, c1: usize) -> [[f64; 4]; 2] {
+        let (kk, jj) = (k as u32, j as u32);
+        let slots = &self.blend_memo[2 * q..2 * q + 2];
+        for slot in slots {
+            let e = slot.get();
+            if e.epoch == self.epoch && e.k == kk && e.j == jj {
+                return e.c;
+            }
+        }
+        let sp = &self.speed;
+        let (b0, b1) = (c0 * self.nsc + sp.first, c1 * self.nsc + sp.first);
+        let a0: &[[f64; 4]; 4] = self.coef[b0..b0 + 4].try_into().expect("four nodes");
+        let a1: &[[f64; 4]; 4] = self.coef[b1..b1 + 4].try_into().expect("four nodes");
+        let mut c = [[0.0; 4]; 2];
+        for m in 0..4 {
+            for r in 0..4 {
+                c[0][r] += sp.w[m] * a0[m][r];
+                c[1][r] += sp.w[m] * a1[m][r];
+            }
+        }
+        // the newer entry first, the older one kept (two pairs alternate)
+        slots[1].set(slots[0].get());
+        slots[0].set(BlendedCell {
+            epoch: self.epoch,
+            k: kk,
+            j: jj,
+            c,
+        });
+        c
+    }
+
     /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at
     /// (`force_n`, `s_m`) and the current speed, both clamped to the map (h0 continues
     /// linearly in load with its edge slope): the time loop's cheap path, one logarithm and
@@ -720,32 +806,16 @@ impl MapLookup {
         };
         let mut out = [(0.0, 0.0); N];
         let sp = &self.speed;
+        let nsc = self.nsc;
         let (o0, o1) = ((k * nc + j) * NQ, ((k + 1) * nc + j) * NQ);
         for (o, &q) in out.iter_mut().zip(qs.iter()) {
             let ((v0, d0), (v1, d1)) = match sp.node {
-                Some(i) => {
-                    let b = i * self.cstride;
-                    (
-                        horner(&self.coef[b + o0 + q]),
-                        horner(&self.coef[b + o1 + q]),
-                    )
-                }
+                Some(i) => (
+                    horner(&self.coef[(o0 + q) * nsc + i]),
+                    horner(&self.coef[(o1 + q) * nsc + i]),
+                ),
                 None => {
-                    // the speed-blended cubics of the two position columns (four nodes, the
-                    // tables are padded)
-                    let (mut c0, mut c1) = ([0.0; 4], [0.0; 4]);
-                    let b = sp.first * self.cstride;
-                    let nodes = &self.coef[b..b + 3 * self.cstride + o1 + q + 1];
-                    for m in 0..4 {
-                        let (a0, a1) = (
-                            &nodes[m * self.cstride + o0 + q],
-                            &nodes[m * self.cstride + o1 + q],
-                        );
-                        for r in 0..4 {
-                            c0[r] += sp.w[m] * a0[r];
-                            c1[r] += sp.w[m] * a1[r];
-                        }
-                    }
+                    let [c0, c1] = self.blended(k, j, q, o0 + q, o1 + q);
                     (horner(&c0), horner(&c1))
                 }
             };
