@@ -406,3 +406,60 @@ fn step_cost_probe() {
     }
     eprintln!("{mode}: {steps} steps, theta_p {:e}", st.q[0]);
 }
+
+/// `MapLookup::some` remembers the speed-blended cubics of the cells it used until the speed
+/// weights change (src/maps/lookup.rs, `blend_memo`): a lookup with a history (speeds
+/// alternating between off-node speeds all over the axis and a node, several points asked twice
+/// at each speed, so entries are found again and outlive their weights) must answer every
+/// point exactly as a fresh lookup at that speed that has remembered nothing (its answer is the
+/// blend itself). Bit for bit: the memo stores the blend's own numbers. Mutation: with the
+/// invalidation in `MapLookup::set_speed_rpm` left out, the history answers with the blend of
+/// an earlier speed and this test fails.
+#[test]
+fn remembered_speed_blends_equal_a_fresh_lookup_bit_for_bit() {
+    use tribogear::maps::lookup::{DYNAMIC_COMPLIANCE, H0, H_C, MU, SQUEEZE};
+    let cfg = tiny(&SPEEDS);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    // off-node speeds in the end cells and inside (the four-node window moves), and a node
+    let speeds = [520.0, 900.0, 1400.0, 2400.0, 2650.0, 4500.0, 5900.0];
+    let mut hist = MapLookup::new(&map, speeds[0], true, true).unwrap();
+    let (f_min, f_max) = hist.load_range_n();
+    let (s_min, s_max) = hist.position_range_m();
+    // xorshift64: a fixed pseudo-random sequence
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    // a few points, so that the same cells come back at later speeds; loads from below to
+    // above the map (the clamped edges) in ln F
+    let points: Vec<(f64, f64)> = (0..5)
+        .map(|_| {
+            let u = (0.8 * f_min).ln() + next() * ((1.2 * f_max).ln() - (0.8 * f_min).ln());
+            (u.exp(), s_min + next() * (s_max - s_min))
+        })
+        .collect();
+    let qs = [H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE];
+    let bits = |a: [(f64, f64); 5]| a.map(|(v, d)| (v.to_bits(), d.to_bits()));
+    let mut asked = 0;
+    for epoch in 0..80 {
+        let rpm = speeds[(next() * speeds.len() as f64) as usize % speeds.len()];
+        hist.set_speed_rpm(rpm).unwrap();
+        for _ in 0..3 {
+            let (f, s) = points[(next() * points.len() as f64) as usize % points.len()];
+            let fresh = MapLookup::new(&map, rpm, true, true).unwrap();
+            let want = bits(fresh.some(f, s, qs));
+            for repeat in 0..2 {
+                assert_eq!(
+                    bits(hist.some(f, s, qs)),
+                    want,
+                    "epoch {epoch}, {rpm} rpm, F {f:e} N, s {s:e} m, repeat {repeat}"
+                );
+                asked += 1;
+            }
+        }
+    }
+    assert_eq!(asked, 480);
+}
