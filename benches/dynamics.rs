@@ -4,17 +4,26 @@
 //! built in memory, a few minutes). Baselines in the same run: one evaluation of the Hertz mesh
 //! law (the contact work inside a Newton iteration) and the Hertz step and revolution, so the
 //! TDC figures can be read as ratios that do not depend on the machine's load.
+//!
+//! Varying speed (tracker issue 14): one revolution of a run-up on a map with four speed nodes
+//! (the paper map's data copied to 2000, 2400, 2900 and 3500 rpm: the cost of the speed
+//! interpolation does not depend on the values), 2450 -> 2850 rpm in the time of one revolution
+//! at the mean speed, so the speed lies between nodes at every step, with the step the CLI
+//! takes for a profile (128 steps per mesh period at the top speed: 5782 steps), against the
+//! constant-speed TDC revolution above (5376 steps) in the same run.
 
 mod common;
-use common::paper_map;
+use common::{paper_map, speeds_copied};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
+use std::sync::Arc;
 use tribogear::config::Config;
 use tribogear::dynamics::laws::{
     mesh_damping_n_s_per_m, plant_from_config, HertzLaw, LightLoad, MapLaw, StiffnessTable,
     SurrogateFilm,
 };
-use tribogear::dynamics::run::{run, static_start, RunSettings};
+use tribogear::dynamics::profile::{Profile, ProfilePoint};
+use tribogear::dynamics::run::{profile_start, run, run_profile, static_start, RunSettings};
 use tribogear::dynamics::{GearMesh, MeshLaw, Newmark};
 use tribogear::geometry::rpm_to_rad_s;
 use tribogear::maps::MapLookup;
@@ -67,7 +76,7 @@ fn bench(c: &mut Criterion) {
     });
     let tdc = MapLaw::new(
         MapLookup::new(&map, 2400.0, true, cfg.maps.clamp).unwrap(),
-        table,
+        table.clone(),
         None,
         &LightLoad::from_config(&cfg, &pair),
     )
@@ -81,6 +90,50 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("revolution_5376_steps_tdc", |b| {
         b.iter(|| run(&plant, &mut mesh, &settings, start, |_, _| {}).unwrap())
+    });
+    // the run-up: one revolution at the mean speed, never at a speed node
+    let (v0, v1) = (2450.0, 2850.0);
+    let tp = cfg.operating.pinion_torque_n_m;
+    let point = |t_s: f64, speed_rpm: f64| ProfilePoint {
+        t_s,
+        speed_rpm,
+        torque_n_m: tp,
+    };
+    let profile = Profile::new(
+        vec![point(0.0, v0), point(60.0 / (0.5 * (v0 + v1)), v1)],
+        "bench run-up",
+    )
+    .unwrap();
+    let dt_run_up = std::f64::consts::TAU / rpm_to_rad_s(v1) / (42.0 * 128.0);
+    let multi = speeds_copied(&map, &[2000.0, 2400.0, 2900.0, 3500.0]);
+    let tdc = MapLaw::new(
+        MapLookup::new(&multi, v0, true, cfg.maps.clamp).unwrap(),
+        table,
+        None,
+        &LightLoad::from_config(&cfg, &pair),
+    )
+    .unwrap()
+    .with_film(SurrogateFilm::from_config(&cfg));
+    let mut mesh = GearMesh::new(
+        pair.clone(),
+        tdc,
+        rpm_to_rad_s(v0),
+        cfg.gear.backlash_m,
+        cm,
+        Some(0),
+    );
+    mesh.follow(Arc::new(profile.clone()));
+    let start = profile_start(&plant, &profile, k_mean, cfg.gear.backlash_m);
+    let steps = run_profile(&plant, &mut mesh, &profile, dt_run_up, start, |_, _| {})
+        .unwrap()
+        .t
+        .len();
+    assert_eq!(
+        steps, 5782,
+        "the run-up's step count (named in the benchmark)"
+    );
+    g.bench_function("revolution_run_up_5782_steps_tdc_4_speeds", |b| {
+        b.iter(|| run_profile(&plant, &mut mesh, &profile, dt_run_up, start, |_, _| {}).unwrap())
     });
     g.finish();
 }

@@ -19,7 +19,6 @@ pub fn paper_map(cfg: &Config) -> ContactMap {
     ContactMap::build_in_memory(cfg, None).unwrap()
 }
 
-#[allow(dead_code)] // used by benches/maps.rs and tests/maps_speed.rs, not benches/dynamics.rs
 /// `map` with its one speed's data copied to each of `speeds` (rpm): a map with several
 /// speed nodes for measuring the cost of the speed interpolation, which does not depend on
 /// the values.
