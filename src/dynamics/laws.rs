@@ -265,48 +265,69 @@ struct Blended {
     candidates: Vec<u32>,
     /// Blended cell in use per law: (epoch, cell j, [delta_j, delta_j+1, c0, c1, c2, c3]).
     memo: Vec<std::cell::Cell<(u64, usize, [f64; 6])>>,
+    /// Blended onset gap g_0 per law: (epoch, g_0) ([`Blended::onset_gap`]).
+    onset_memo: Vec<std::cell::Cell<(u64, f64)>>,
 }
 
 impl Blended {
-    /// Blended (g, compliance) of law `l` at node `j`.
+    /// Blended component `i` (0: gap closure g (m), 1: compliance (m/N)) of law `l` at node
+    /// `j`: sum_m w_m x_m in the order m = 0..3.
     #[inline(always)]
-    fn node(&self, sp: &crate::maps::SpeedWeights, l: usize, j: usize) -> (f64, f64) {
+    fn blend(&self, sp: &crate::maps::SpeedWeights, l: usize, j: usize, i: usize) -> f64 {
         let o = (l * self.nn + j) * self.ns + sp.first;
         let x: &[[f64; 2]; 4] = self.gc[o..o + 4].try_into().expect("four nodes");
-        let (mut g, mut c) = (0.0, 0.0);
+        let mut v = 0.0;
         for m in 0..4 {
-            g += sp.w[m] * x[m][0];
-            c += sp.w[m] * x[m][1];
+            v += sp.w[m] * x[m][i];
         }
-        (g, c)
+        v
     }
 
     /// Blended gap closure g of law `l` at node `j` (m).
     #[inline(always)]
     fn gap(&self, sp: &crate::maps::SpeedWeights, l: usize, j: usize) -> f64 {
-        let o = (l * self.nn + j) * self.ns + sp.first;
-        let x: &[[f64; 2]; 4] = self.gc[o..o + 4].try_into().expect("four nodes");
-        let mut g = 0.0;
-        for m in 0..4 {
-            g += sp.w[m] * x[m][0];
+        self.blend(sp, l, j, 0)
+    }
+
+    /// Blended onset gap g_0 of law `l` at the weights `sp` of `epoch`: remembered per law
+    /// until the speed changes, as the onsets and every force evaluation of a step between
+    /// speed nodes ask for it (the same numbers as [`Self::gap`]).
+    #[inline(always)]
+    fn onset_gap(&self, sp: &crate::maps::SpeedWeights, epoch: u64, l: usize) -> f64 {
+        let (e, g) = self.onset_memo[l].get();
+        if e == epoch {
+            return g;
         }
+        let g = self.gap(sp, l, 0);
+        self.onset_memo[l].set((epoch, g));
         g
     }
 
-    /// Cell `j` of law `l` at datum `d` in the form of [`InverseLaws`]' cells.
+    /// Cell `j` of law `l` at datum `d` in the form of [`InverseLaws`]' cells, given the
+    /// blended gap closures `ga`, `gb` at nodes `j` and `j + 1` (the cell search has them;
+    /// `gb` is not read past the largest load).
     #[inline(always)]
-    fn cell(&self, sp: &crate::maps::SpeedWeights, d: f64, l: usize, j: usize) -> [f64; 6] {
-        let (ga, ca) = self.node(sp, l, j);
+    fn cell(
+        &self,
+        sp: &crate::maps::SpeedWeights,
+        d: f64,
+        l: usize,
+        j: usize,
+        ga: f64,
+        gb: f64,
+    ) -> [f64; 6] {
         if j + 1 == self.nn {
             // past the largest load: linear continuation
+            let ca = self.blend(sp, l, j, 1);
             return [d + ga, f64::INFINITY, self.force[j], 1.0 / ca, 0.0, 0.0];
         }
-        let (gb, cb) = self.node(sp, l, j + 1);
+        let cb = self.blend(sp, l, j + 1, 1);
         let (da, db) = (d + ga, d + gb);
         if j == 0 {
             // the ramp below the onset force, with the slope k_e(F_on)
             return [da, db, 0.0, 1.0 / cb, 0.0, 0.0];
         }
+        let ca = self.blend(sp, l, j, 1);
         let h = db - da;
         let (a, b) = (self.force[j], self.force[j + 1]);
         let (ka, kb) = (1.0 / ca, 1.0 / cb);
@@ -332,17 +353,32 @@ impl Blended {
         let (j, c) = if e == epoch && inside(&mc) {
             (mj, mc)
         } else {
-            if delta_m < d + self.gap(sp, l, 0) {
+            let g0 = self.onset_gap(sp, epoch, l);
+            if delta_m < d + g0 {
                 return ((0.0, 0.0, 0.0), 0);
             }
+            // the gap closures at j and j + 1 carried along for the cell
+            let gap = |j: usize| if j == 0 { g0 } else { self.gap(sp, l, j) };
             let mut j = guess.min(self.nn - 1);
-            while j > 0 && d + self.gap(sp, l, j) > delta_m {
+            let mut ga = gap(j);
+            while j > 0 && d + ga > delta_m {
                 j -= 1;
+                ga = gap(j);
             }
-            while j + 1 < self.nn && d + self.gap(sp, l, j + 1) <= delta_m {
+            let next = |j: usize| {
+                if j + 1 < self.nn {
+                    self.gap(sp, l, j + 1)
+                } else {
+                    f64::NAN
+                }
+            };
+            let mut gb = next(j);
+            while j + 1 < self.nn && d + gb <= delta_m {
                 j += 1;
+                ga = gb;
+                gb = next(j);
             }
-            let c = self.cell(sp, d, l, j);
+            let c = self.cell(sp, d, l, j, ga, gb);
             self.memo[l].set((epoch, j, c));
             (j, c)
         };
@@ -687,6 +723,7 @@ impl MapLaw {
                 cand_range: Vec::with_capacity(ns - 1),
                 candidates: Vec::new(),
                 memo: vec![std::cell::Cell::new((0, 0, [0.0; 6])); laws],
+                onset_memo: vec![std::cell::Cell::new((0, 0.0)); laws],
             };
             // the laws that hold the largest onset gap somewhere in each speed cell (sampled
             // at 65 speeds per cell; the onset gaps are smooth in speed)
@@ -878,9 +915,9 @@ impl MapLaw {
             (Some(i), _) => self.nodes[i].datum_m,
             (None, Some(b)) => {
                 let (a, e) = b.cand_range[sp.cell];
-                b.candidates[a..e]
-                    .iter()
-                    .fold(0.0f64, |m, &l| m.max(-b.gap(sp, l as usize, 0)))
+                b.candidates[a..e].iter().fold(0.0f64, |m, &l| {
+                    m.max(-b.onset_gap(sp, self.epoch, l as usize))
+                })
             }
             (None, None) => self.nodes[0].datum_m,
         }
@@ -913,8 +950,8 @@ impl MapLaw {
         match (sp.node, &self.blend) {
             (Some(i), _) => (self.nodes[i].onset_m[l], self.nodes[i].onset_m[l + 1]),
             (None, Some(b)) => (
-                self.datum_m + b.gap(sp, l, 0),
-                self.datum_m + b.gap(sp, l + 1, 0),
+                self.datum_m + b.onset_gap(sp, self.epoch, l),
+                self.datum_m + b.onset_gap(sp, self.epoch, l + 1),
             ),
             (None, None) => (self.nodes[0].onset_m[l], self.nodes[0].onset_m[l + 1]),
         }
