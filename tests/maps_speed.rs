@@ -463,3 +463,50 @@ fn remembered_speed_blends_equal_a_fresh_lookup_bit_for_bit() {
     }
     assert_eq!(asked, 480);
 }
+
+/// `MapLaw` remembers, per speed, the blended onset gaps and inverse-law cells it used
+/// (src/dynamics/laws.rs, `Blended`) and its lookup the blended cubics: a law that has been at
+/// other speeds (off-node all over the axis and a node, revisited, evaluated at the same points
+/// at each, so remembered entries of an earlier speed are there to be found) must answer as a
+/// fresh law built at that speed, bit for bit: film allowance, onsets, force and curvature,
+/// surface, damping. Mutation: with the epoch increment in `MapLaw::set_speed_rpm` left out the
+/// onsets of an earlier speed answer and this test fails.
+#[test]
+fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
+    let cfg = tiny(&SPEEDS);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let pair = GearPair::from_config(&cfg).unwrap();
+    let speeds = [520.0, 1400.0, 2650.0, 5900.0, 2400.0];
+    let mut hist = law(&cfg, &map, speeds[0]);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let answers = |l: &MapLaw| {
+        let mut out = vec![l.gap_datum_m()];
+        for i in 0..=8 {
+            let s = pair.s_start_m + (pair.s_end_m - pair.s_start_m) * i as f64 / 8.0;
+            for cracked in [false, true] {
+                let (a, b) = l.onset_m(at(s, cracked));
+                out.extend([a, b]);
+                for x in [-1e-6, 1e-6, 4e-6, 1e-5, 3e-5] {
+                    let (f, k, c) = l
+                        .force_curvature(at(s, cracked), l.gap_datum_m() + x)
+                        .unwrap();
+                    out.extend([f, k, c]);
+                }
+                for f in [50.0, 3000.0, 12000.0] {
+                    let sf = l.surface(at(s, cracked), f).unwrap();
+                    out.extend([sf.mu, sf.h_c_m, l.damping(at(s, cracked), f).unwrap()]);
+                }
+            }
+        }
+        out
+    };
+    for (n, &rpm) in speeds.iter().cycle().take(2 * speeds.len()).enumerate() {
+        hist.set_speed_rpm(rpm).unwrap();
+        let fresh = law(&cfg, &map, rpm);
+        assert_eq!(
+            bits(&answers(&hist)),
+            bits(&answers(&fresh)),
+            "speed {n}: {rpm} rpm"
+        );
+    }
+}
