@@ -748,7 +748,7 @@ impl MapLookup {
     /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node), from
     /// `blend_memo` when they were blended at the current weights, else blended (over four
     /// nodes, the tables are padded: sum_m w_m c_m in the order m = 0..3) and remembered.
-    #[inline(always)]
+    #[inline]
     fn blended(&self, k: usize, j: usize, q: usize, c0: usize, c1: usize) -> [[f64; 4]; 2] {
         let (kk, jj) = (k as u32, j as u32);
         let slots = &self.blend_memo[2 * q..2 * q + 2];
@@ -805,26 +805,35 @@ impl MapLookup {
             )
         };
         let mut out = [(0.0, 0.0); N];
-        let sp = &self.speed;
-        let nsc = self.nsc;
         let (o0, o1) = ((k * nc + j) * NQ, ((k + 1) * nc + j) * NQ);
-        for (o, &q) in out.iter_mut().zip(qs.iter()) {
-            let ((v0, d0), (v1, d1)) = match sp.node {
-                Some(i) => (
-                    horner(&self.coef[(o0 + q) * nsc + i]),
-                    horner(&self.coef[(o1 + q) * nsc + i]),
-                ),
-                None => {
-                    let [c0, c1] = self.blended(k, j, q, o0 + q, o1 + q);
-                    (horner(&c0), horner(&c1))
-                }
-            };
+        // value and d/dF from the two columns' (value, d/dt)
+        let finish = |q: usize, (v0, d0): (f64, f64), (v1, d1): (f64, f64)| {
             let d = (d0 + ws * (d1 - d0)) * scale;
             let mut v = v0 + ws * (v1 - v0);
             if q == H0 {
                 v += d * (force_n - fc);
             }
-            *o = (v, if force_n == fc || q == H0 { d } else { 0.0 });
+            (v, if force_n == fc || q == H0 { d } else { 0.0 })
+        };
+        // the node test outside the loop over the quantities, so that the node path (every
+        // constant-speed run) stays the short loop it was before the speed axis
+        match self.speed.node {
+            Some(i) => {
+                let nsc = self.nsc;
+                for (o, &q) in out.iter_mut().zip(qs.iter()) {
+                    *o = finish(
+                        q,
+                        horner(&self.coef[(o0 + q) * nsc + i]),
+                        horner(&self.coef[(o1 + q) * nsc + i]),
+                    );
+                }
+            }
+            None => {
+                for (o, &q) in out.iter_mut().zip(qs.iter()) {
+                    let [c0, c1] = self.blended(k, j, q, o0 + q, o1 + q);
+                    *o = finish(q, horner(&c0), horner(&c1));
+                }
+            }
         }
         out
     }
