@@ -510,3 +510,81 @@ fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
         );
     }
 }
+
+/// Instruction counts of the two revolutions of benches/dynamics.rs (the constant-speed TDC
+/// revolution on the one-speed paper map, 5376 steps, and the run-up 2450 -> 2850 rpm on the
+/// paper map's data copied to four speed nodes, 5782 steps), for callgrind:
+/// `REV_COST_MODE=constant|run-up REV_COST_RUNS=N valgrind --tool=callgrind
+/// target/release/deps/maps_speed-* --ignored --exact revolution_cost_probe`; the cost of a
+/// revolution is the count difference between N and 0 runs over N.
+#[test]
+#[ignore]
+fn revolution_cost_probe() {
+    use std::sync::Arc;
+    use tribogear::dynamics::laws::{mesh_damping_n_s_per_m, plant_from_config, SurrogateFilm};
+    use tribogear::dynamics::profile::{Profile, ProfilePoint};
+    use tribogear::dynamics::run::{profile_start, run, run_profile, static_start};
+    use tribogear::dynamics::GearMesh;
+    use tribogear::geometry::rpm_to_rad_s;
+    let run_up = std::env::var("REV_COST_MODE").is_ok_and(|m| m == "run-up");
+    let runs: usize = std::env::var("REV_COST_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let cfg = Config::paper();
+    let map = bench_common::paper_map(&cfg);
+    let case = CaseSetup::new(&cfg).unwrap();
+    let pair = case.pair.clone();
+    let k_mean = case.k_mean_n_per_m;
+    let plant = plant_from_config(&cfg, &pair, k_mean);
+    let cm = mesh_damping_n_s_per_m(&cfg, &pair, k_mean);
+    let (v0, v1) = (2450.0, 2850.0);
+    let multi = bench_common::speeds_copied(&map, &[2000.0, 2400.0, 2900.0, 3500.0]);
+    let (m, rpm) = if run_up { (&multi, v0) } else { (&map, 2400.0) };
+    let law = MapLaw::new(
+        MapLookup::new(m, rpm, true, cfg.maps.clamp).unwrap(),
+        case.table.clone(),
+        None,
+        &LightLoad::from_config(&cfg, &pair),
+    )
+    .unwrap()
+    .with_film(SurrogateFilm::from_config(&cfg));
+    let mut mesh = GearMesh::new(
+        pair.clone(),
+        law,
+        rpm_to_rad_s(rpm),
+        cfg.gear.backlash_m,
+        cm,
+        Some(0),
+    );
+    let tp = cfg.operating.pinion_torque_n_m;
+    let point = |t_s: f64, speed_rpm: f64| ProfilePoint {
+        t_s,
+        speed_rpm,
+        torque_n_m: tp,
+    };
+    let profile = Profile::new(
+        vec![point(0.0, v0), point(60.0 / (0.5 * (v0 + v1)), v1)],
+        "probe run-up",
+    )
+    .unwrap();
+    let dt_run_up = std::f64::consts::TAU / rpm_to_rad_s(v1) / (42.0 * 128.0);
+    let mut settings = case.settings;
+    (settings.transient_revolutions, settings.revolutions) = (0.0, 1.0);
+    if run_up {
+        mesh.follow(Arc::new(profile.clone()));
+    }
+    let (mut steps, mut iterations) = (0, 0);
+    for _ in 0..runs {
+        let rec = if run_up {
+            let start = profile_start(&plant, &profile, k_mean, cfg.gear.backlash_m);
+            run_profile(&plant, &mut mesh, &profile, dt_run_up, start, |_, _| {}).unwrap()
+        } else {
+            let start = static_start(&plant, k_mean, cfg.gear.backlash_m);
+            run(&plant, &mut mesh, &settings, start, |_, _| {}).unwrap()
+        };
+        steps += rec.t.len();
+        iterations += rec.newton_iterations;
+    }
+    eprintln!("run-up {run_up}: {runs} runs, {steps} steps, {iterations} Newton iterations");
+}
