@@ -407,16 +407,15 @@ fn step_cost_probe() {
     eprintln!("{mode}: {steps} steps, theta_p {:e}", st.q[0]);
 }
 
-/// `MapLookup::some` remembers the speed-blended cubics of the cells it used until the speed
-/// weights change (src/maps/lookup.rs, `blend_memo`): a lookup with a history (speeds
-/// alternating between off-node speeds all over the axis and a node, several points asked twice
-/// at each speed, so entries are found again and outlive their weights) must answer every
-/// point exactly as a fresh lookup at that speed that has remembered nothing (its answer is the
-/// blend itself). Bit for bit: the memo stores the blend's own numbers. Mutation: with the
-/// invalidation in `MapLookup::set_speed_rpm` left out, the history answers with the blend of
-/// an earlier speed and this test fails.
+/// A lookup's answers between speed nodes depend on its history only through what it keeps
+/// from call to call (the speed cell it tries first in `SpeedAxis::weights`, the remembered
+/// position cells): a lookup with a history (speeds alternating between off-node speeds all
+/// over the axis and a node, several points asked twice at each speed) must answer every point
+/// exactly as a fresh lookup at that speed (the blend of the speed nodes' cubics with that
+/// speed's weights), bit for bit. Mutation: with `SpeedAxis::weights` taking the cell after
+/// its hint (the previous speed's cell) unchecked, this test fails at the second speed.
 #[test]
-fn remembered_speed_blends_equal_a_fresh_lookup_bit_for_bit() {
+fn a_lookup_with_a_speed_history_equals_a_fresh_lookup_bit_for_bit() {
     use tribogear::maps::lookup::{DYNAMIC_COMPLIANCE, H0, H_C, MU, SQUEEZE};
     let cfg = tiny(&SPEEDS);
     let map = ContactMap::build_in_memory(&cfg, None).unwrap();
@@ -433,7 +432,7 @@ fn remembered_speed_blends_equal_a_fresh_lookup_bit_for_bit() {
         state ^= state << 17;
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
-    // a few points, so that the same cells come back at later speeds; loads from below to
+    // a few points, so that the same cells come back at other speeds; loads from below to
     // above the map (the clamped edges) in ln F
     let points: Vec<(f64, f64)> = (0..5)
         .map(|_| {

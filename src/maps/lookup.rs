@@ -102,35 +102,6 @@ pub struct MapLookup {
     speed: SpeedWeights,
     /// Stride of one speed node in `values`.
     vstride: usize,
-    /// Counts the changes of the speed weights: dates the entries of `blend_memo`.
-    epoch: u64,
-    /// Speed-blended cubics that [`Self::some`] computed at the current speed weights, two
-    /// cells per quantity (the two tooth pairs in contact), so that a cell asked again before
-    /// the weights change (a constant speed between nodes, where every step asks again;
-    /// several calls in one step) is not blended again. The numbers are those of the blend
-    /// itself; `set_speed_rpm` invalidates them by advancing `epoch`. Fixed size: no
-    /// allocation in the time loop.
-    blend_memo: [std::cell::Cell<BlendedCell>; 2 * NQ],
-}
-
-/// One remembered speed blend of [`MapLookup::some`]: the cubics of load cell `j` of the
-/// position columns `k` and `k + 1` of one quantity, blended with the weights of `epoch`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct BlendedCell {
-    epoch: u64,
-    k: u32,
-    j: u32,
-    c: [[f64; 4]; 2],
-}
-
-impl BlendedCell {
-    /// An entry no epoch matches (epochs start at 1).
-    const EMPTY: Self = Self {
-        epoch: 0,
-        k: 0,
-        j: 0,
-        c: [[0.0; 4]; 2],
-    };
 }
 
 /// Where a speed lies on a map's speed axis and how the nodes are weighted there.
@@ -454,8 +425,6 @@ impl MapLookup {
             speed: SpeedWeights::at_node(axis.nodes_rpm()[0], 0, 0),
             axis,
             vstride: np * nl,
-            epoch: 1,
-            blend_memo: std::array::from_fn(|_| std::cell::Cell::new(BlendedCell::EMPTY)),
         };
         out.set_speed_rpm(speed_rpm)?;
         Ok(out)
@@ -489,8 +458,6 @@ impl MapLookup {
                 min,
                 max,
             })?;
-        // new weights: the remembered blends are of the old ones
-        self.epoch += 1;
         Ok(())
     }
 
@@ -745,19 +712,14 @@ impl MapLookup {
     }
 
     /// The speed-blended cubics of quantity `q` on load cell `j` of the position columns `k`
-    /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node), from
-    /// `blend_memo` when they were blended at the current weights, else blended (over four
-    /// nodes, the tables are padded: sum_m w_m c_m in the order m = 0..3) and remembered.
+    /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node): over four
+    /// nodes (the tables are padded), sum_m w_m c_m in the order m = 0..3. Not remembered: a
+    /// two-entry memo per quantity (valid until the weights change) measured slower than this
+    /// blend of 32 adjacent numbers, under a run-up (new weights every step: +3.9 % per
+    /// revolution) and even at a constant off-node speed (+6 % per step): callgrind,
+    /// the probes of tests/maps_speed.rs.
     #[inline]
-    fn blended(&self, k: usize, j: usize, q: usize, c0: usize, c1: usize) -> [[f64; 4]; 2] {
-        let (kk, jj) = (k as u32, j as u32);
-        let slots = &self.blend_memo[2 * q..2 * q + 2];
-        for slot in slots {
-            let e = slot.get();
-            if e.epoch == self.epoch && e.k == kk && e.j == jj {
-                return e.c;
-            }
-        }
+    fn blended(&self, c0: usize, c1: usize) -> [[f64; 4]; 2] {
         let sp = &self.speed;
         let (b0, b1) = (c0 * self.nsc + sp.first, c1 * self.nsc + sp.first);
         let a0: &[[f64; 4]; 4] = self.coef[b0..b0 + 4].try_into().expect("four nodes");
@@ -769,14 +731,6 @@ impl MapLookup {
                 c[1][r] += sp.w[m] * a1[m][r];
             }
         }
-        // the newer entry first, the older one kept (two pairs alternate)
-        slots[1].set(slots[0].get());
-        slots[0].set(BlendedCell {
-            epoch: self.epoch,
-            k: kk,
-            j: jj,
-            c,
-        });
         c
     }
 
@@ -830,7 +784,7 @@ impl MapLookup {
             }
             None => {
                 for (o, &q) in out.iter_mut().zip(qs.iter()) {
-                    let [c0, c1] = self.blended(k, j, q, o0 + q, o1 + q);
+                    let [c0, c1] = self.blended(o0 + q, o1 + q);
                     *o = finish(q, horner(&c0), horner(&c1));
                 }
             }
