@@ -406,3 +406,184 @@ fn step_cost_probe() {
     }
     eprintln!("{mode}: {steps} steps, theta_p {:e}", st.q[0]);
 }
+
+/// A lookup's answers between speed nodes depend on its history only through what it keeps
+/// from call to call (the speed cell it tries first in `SpeedAxis::weights`, the remembered
+/// position cells): a lookup with a history (speeds alternating between off-node speeds all
+/// over the axis and a node, several points asked twice at each speed) must answer every point
+/// exactly as a fresh lookup at that speed (the blend of the speed nodes' cubics with that
+/// speed's weights), bit for bit. Mutation: with `SpeedAxis::weights` taking the cell after
+/// its hint (the previous speed's cell) unchecked, this test fails at the second speed.
+#[test]
+fn a_lookup_with_a_speed_history_equals_a_fresh_lookup_bit_for_bit() {
+    use tribogear::maps::lookup::{DYNAMIC_COMPLIANCE, H0, H_C, MU, SQUEEZE};
+    let cfg = tiny(&SPEEDS);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    // off-node speeds in the end cells and inside (the four-node window moves), and a node
+    let speeds = [520.0, 900.0, 1400.0, 2400.0, 2650.0, 4500.0, 5900.0];
+    let mut hist = MapLookup::new(&map, speeds[0], true, true).unwrap();
+    let (f_min, f_max) = hist.load_range_n();
+    let (s_min, s_max) = hist.position_range_m();
+    // xorshift64: a fixed pseudo-random sequence
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    // a few points, so that the same cells come back at other speeds; loads from below to
+    // above the map (the clamped edges) in ln F
+    let points: Vec<(f64, f64)> = (0..5)
+        .map(|_| {
+            let u = (0.8 * f_min).ln() + next() * ((1.2 * f_max).ln() - (0.8 * f_min).ln());
+            (u.exp(), s_min + next() * (s_max - s_min))
+        })
+        .collect();
+    let qs = [H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE];
+    let bits = |a: [(f64, f64); 5]| a.map(|(v, d)| (v.to_bits(), d.to_bits()));
+    let mut asked = 0;
+    for epoch in 0..80 {
+        let rpm = speeds[(next() * speeds.len() as f64) as usize % speeds.len()];
+        hist.set_speed_rpm(rpm).unwrap();
+        for _ in 0..3 {
+            let (f, s) = points[(next() * points.len() as f64) as usize % points.len()];
+            let fresh = MapLookup::new(&map, rpm, true, true).unwrap();
+            let want = bits(fresh.some(f, s, qs));
+            for repeat in 0..2 {
+                assert_eq!(
+                    bits(hist.some(f, s, qs)),
+                    want,
+                    "epoch {epoch}, {rpm} rpm, F {f:e} N, s {s:e} m, repeat {repeat}"
+                );
+                asked += 1;
+            }
+        }
+    }
+    assert_eq!(asked, 480);
+}
+
+/// `MapLaw` remembers, per speed, the blended onset gaps and inverse-law cells it used
+/// (src/dynamics/laws.rs, `Blended`) and its lookup the blended cubics: a law that has been at
+/// other speeds (off-node all over the axis and a node, revisited, evaluated at the same points
+/// at each, so remembered entries of an earlier speed are there to be found) must answer as a
+/// fresh law built at that speed, bit for bit: film allowance, onsets, force and curvature,
+/// surface, damping. Mutation: with the epoch increment in `MapLaw::set_speed_rpm` left out the
+/// onsets of an earlier speed answer and this test fails.
+#[test]
+fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
+    let cfg = tiny(&SPEEDS);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let pair = GearPair::from_config(&cfg).unwrap();
+    let speeds = [520.0, 1400.0, 2650.0, 5900.0, 2400.0];
+    let mut hist = law(&cfg, &map, speeds[0]);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let answers = |l: &MapLaw| {
+        let mut out = vec![l.gap_datum_m()];
+        for i in 0..=8 {
+            let s = pair.s_start_m + (pair.s_end_m - pair.s_start_m) * i as f64 / 8.0;
+            for cracked in [false, true] {
+                let (a, b) = l.onset_m(at(s, cracked));
+                out.extend([a, b]);
+                for x in [-1e-6, 1e-6, 4e-6, 1e-5, 3e-5] {
+                    let (f, k, c) = l
+                        .force_curvature(at(s, cracked), l.gap_datum_m() + x)
+                        .unwrap();
+                    out.extend([f, k, c]);
+                }
+                for f in [50.0, 3000.0, 12000.0] {
+                    let sf = l.surface(at(s, cracked), f).unwrap();
+                    out.extend([sf.mu, sf.h_c_m, l.damping(at(s, cracked), f).unwrap()]);
+                }
+            }
+        }
+        out
+    };
+    for (n, &rpm) in speeds.iter().cycle().take(2 * speeds.len()).enumerate() {
+        hist.set_speed_rpm(rpm).unwrap();
+        let fresh = law(&cfg, &map, rpm);
+        assert_eq!(
+            bits(&answers(&hist)),
+            bits(&answers(&fresh)),
+            "speed {n}: {rpm} rpm"
+        );
+    }
+}
+
+/// Instruction counts of the two revolutions of benches/dynamics.rs (the constant-speed TDC
+/// revolution on the one-speed paper map, 5376 steps, and the run-up 2450 -> 2850 rpm on the
+/// paper map's data copied to four speed nodes, 5782 steps), for callgrind:
+/// `REV_COST_MODE=constant|run-up REV_COST_RUNS=N valgrind --tool=callgrind
+/// target/release/deps/maps_speed-* --ignored --exact revolution_cost_probe`; the cost of a
+/// revolution is the count difference between N and 0 runs over N.
+#[test]
+#[ignore]
+fn revolution_cost_probe() {
+    use std::sync::Arc;
+    use tribogear::dynamics::laws::{mesh_damping_n_s_per_m, plant_from_config, SurrogateFilm};
+    use tribogear::dynamics::profile::{Profile, ProfilePoint};
+    use tribogear::dynamics::run::{profile_start, run, run_profile, static_start};
+    use tribogear::dynamics::GearMesh;
+    use tribogear::geometry::rpm_to_rad_s;
+    let run_up = std::env::var("REV_COST_MODE").is_ok_and(|m| m == "run-up");
+    let runs: usize = std::env::var("REV_COST_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let cfg = Config::paper();
+    let map = bench_common::paper_map(&cfg);
+    let case = CaseSetup::new(&cfg).unwrap();
+    let pair = case.pair.clone();
+    let k_mean = case.k_mean_n_per_m;
+    let plant = plant_from_config(&cfg, &pair, k_mean);
+    let cm = mesh_damping_n_s_per_m(&cfg, &pair, k_mean);
+    let (v0, v1) = (2450.0, 2850.0);
+    let multi = bench_common::speeds_copied(&map, &[2000.0, 2400.0, 2900.0, 3500.0]);
+    let (m, rpm) = if run_up { (&multi, v0) } else { (&map, 2400.0) };
+    let law = MapLaw::new(
+        MapLookup::new(m, rpm, true, cfg.maps.clamp).unwrap(),
+        case.table.clone(),
+        None,
+        &LightLoad::from_config(&cfg, &pair),
+    )
+    .unwrap()
+    .with_film(SurrogateFilm::from_config(&cfg));
+    let mut mesh = GearMesh::new(
+        pair.clone(),
+        law,
+        rpm_to_rad_s(rpm),
+        cfg.gear.backlash_m,
+        cm,
+        Some(0),
+    );
+    let tp = cfg.operating.pinion_torque_n_m;
+    let point = |t_s: f64, speed_rpm: f64| ProfilePoint {
+        t_s,
+        speed_rpm,
+        torque_n_m: tp,
+    };
+    let profile = Profile::new(
+        vec![point(0.0, v0), point(60.0 / (0.5 * (v0 + v1)), v1)],
+        "probe run-up",
+    )
+    .unwrap();
+    let dt_run_up = std::f64::consts::TAU / rpm_to_rad_s(v1) / (42.0 * 128.0);
+    let mut settings = case.settings;
+    (settings.transient_revolutions, settings.revolutions) = (0.0, 1.0);
+    if run_up {
+        mesh.follow(Arc::new(profile.clone()));
+    }
+    let (mut steps, mut iterations) = (0, 0);
+    for _ in 0..runs {
+        let rec = if run_up {
+            let start = profile_start(&plant, &profile, k_mean, cfg.gear.backlash_m);
+            run_profile(&plant, &mut mesh, &profile, dt_run_up, start, |_, _| {}).unwrap()
+        } else {
+            let start = static_start(&plant, k_mean, cfg.gear.backlash_m);
+            run(&plant, &mut mesh, &settings, start, |_, _| {}).unwrap()
+        };
+        steps += rec.t.len();
+        iterations += rec.newton_iterations;
+    }
+    eprintln!("run-up {run_up}: {runs} runs, {steps} steps, {iterations} Newton iterations");
+}

@@ -72,10 +72,14 @@ pub struct MapLookup {
     /// d value / du at the nodes, same layout.
     slopes: Vec<[f64; NQ]>,
     /// The load-column Hermite cubics in power form of t:
-    /// coef[((i * np + k) * (nl - 1) + j) * NQ + q] = [c0, c1, c2, c3] with value
+    /// coef[((k * (nl - 1) + j) * NQ + q) * nsc + i] = [c0, c1, c2, c3] with value
     /// c0 + c1 t + c2 t^2 + c3 t^3 on load cell j of position node k at speed node i (the time
-    /// loop's path evaluates them by Horner, no division).
+    /// loop's path evaluates them by Horner, no division). The speed nodes of one cubic are
+    /// adjacent (`nsc` of them: 1 for one speed, else at least four, zeros past the map's last),
+    /// so a blend between speed nodes reads 16 consecutive numbers instead of four rows a
+    /// speed node's table apart.
     coef: Vec<[f64; 4]>,
+    nsc: usize,
     /// 1 / (u[j + 1] - u[j]) per load cell.
     inv_h: Vec<f64>,
     /// The load nodes F_j (N) and 1 / (F_j+1 - F_j) per load cell (1/N).
@@ -96,9 +100,8 @@ pub struct MapLookup {
     axis: SpeedAxis,
     /// Weights at the current speed.
     speed: SpeedWeights,
-    /// Strides of one speed node in `values` and `coef`.
+    /// Stride of one speed node in `values`.
     vstride: usize,
-    cstride: usize,
 }
 
 /// Where a speed lies on a map's speed axis and how the nodes are weighted there.
@@ -247,14 +250,28 @@ impl SpeedAxis {
         let xs = &self.x[first..first + m];
         let den = &self.inv_den[first];
         let mut w = [0.0; 4];
-        for (i, wi) in w.iter_mut().enumerate().take(m) {
-            let mut v = den[i];
-            for (k, &xk) in xs.iter().enumerate() {
-                if k != i {
-                    v *= x - xk;
+        if let Ok(xs4) = <&[f64; 4]>::try_from(xs) {
+            // four nodes (every map of four speeds or more): the same products in the same
+            // order as the general loop below, unrolled (it runs at every step of a run-up)
+            for (i, wi) in w.iter_mut().enumerate() {
+                let mut v = den[i];
+                for (k, &xk) in xs4.iter().enumerate() {
+                    if k != i {
+                        v *= x - xk;
+                    }
                 }
+                *wi = v;
             }
-            *wi = v;
+        } else {
+            for (i, wi) in w.iter_mut().enumerate().take(m) {
+                let mut v = den[i];
+                for (k, &xk) in xs.iter().enumerate() {
+                    if k != i {
+                        v *= x - xk;
+                    }
+                }
+                *wi = v;
+            }
         }
         SpeedWeights {
             rpm,
@@ -366,7 +383,7 @@ impl MapLookup {
         }
         let range = (u[0].exp(), u[u.len() - 1].exp());
         let inv_h: Vec<f64> = u.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
-        let mut coef = Vec::with_capacity(ns_alloc * np * (nl - 1) * NQ);
+        let mut coef = vec![[0.0; 4]; ns_alloc * np * (nl - 1) * NQ];
         for i in 0..ns_alloc {
             for k in 0..np {
                 let o = (i * np + k) * nl;
@@ -377,12 +394,12 @@ impl MapLookup {
                     for q in 0..NQ {
                         let (a, b) = (va[q], vb[q]);
                         let (ma, mb) = (sa[q] * h, sb[q] * h);
-                        coef.push([
+                        coef[((k * (nl - 1) + j) * NQ + q) * ns_alloc + i] = [
                             a,
                             ma,
                             3.0 * (b - a) - 2.0 * ma - mb,
                             2.0 * (a - b) + ma + mb,
-                        ]);
+                        ];
                     }
                 }
             }
@@ -392,6 +409,7 @@ impl MapLookup {
         let mut out = Self {
             range,
             coef,
+            nsc: ns_alloc,
             inv_h,
             f_nodes,
             inv_df,
@@ -407,7 +425,6 @@ impl MapLookup {
             speed: SpeedWeights::at_node(axis.nodes_rpm()[0], 0, 0),
             axis,
             vstride: np * nl,
-            cstride: np * (nl - 1) * NQ,
         };
         out.set_speed_rpm(speed_rpm)?;
         Ok(out)
@@ -694,6 +711,29 @@ impl MapLookup {
         j
     }
 
+    /// The speed-blended cubics of quantity `q` on load cell `j` of the position columns `k`
+    /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node): over four
+    /// nodes (the tables are padded), sum_m w_m c_m in the order m = 0..3. Not remembered: a
+    /// two-entry memo per quantity (valid until the weights change) measured slower than this
+    /// blend of 32 adjacent numbers, under a run-up (new weights every step: +3.9 % per
+    /// revolution) and even at a constant off-node speed (+6 % per step): callgrind,
+    /// the probes of tests/maps_speed.rs.
+    #[inline]
+    fn blended(&self, c0: usize, c1: usize) -> [[f64; 4]; 2] {
+        let sp = &self.speed;
+        let (b0, b1) = (c0 * self.nsc + sp.first, c1 * self.nsc + sp.first);
+        let a0: &[[f64; 4]; 4] = self.coef[b0..b0 + 4].try_into().expect("four nodes");
+        let a1: &[[f64; 4]; 4] = self.coef[b1..b1 + 4].try_into().expect("four nodes");
+        let mut c = [[0.0; 4]; 2];
+        for m in 0..4 {
+            for r in 0..4 {
+                c[0][r] += sp.w[m] * a0[m][r];
+                c[1][r] += sp.w[m] * a1[m][r];
+            }
+        }
+        c
+    }
+
     /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at
     /// (`force_n`, `s_m`) and the current speed, both clamped to the map (h0 continues
     /// linearly in load with its edge slope): the time loop's cheap path, one logarithm and
@@ -719,42 +759,35 @@ impl MapLookup {
             )
         };
         let mut out = [(0.0, 0.0); N];
-        let sp = &self.speed;
         let (o0, o1) = ((k * nc + j) * NQ, ((k + 1) * nc + j) * NQ);
-        for (o, &q) in out.iter_mut().zip(qs.iter()) {
-            let ((v0, d0), (v1, d1)) = match sp.node {
-                Some(i) => {
-                    let b = i * self.cstride;
-                    (
-                        horner(&self.coef[b + o0 + q]),
-                        horner(&self.coef[b + o1 + q]),
-                    )
-                }
-                None => {
-                    // the speed-blended cubics of the two position columns (four nodes, the
-                    // tables are padded)
-                    let (mut c0, mut c1) = ([0.0; 4], [0.0; 4]);
-                    let b = sp.first * self.cstride;
-                    let nodes = &self.coef[b..b + 3 * self.cstride + o1 + q + 1];
-                    for m in 0..4 {
-                        let (a0, a1) = (
-                            &nodes[m * self.cstride + o0 + q],
-                            &nodes[m * self.cstride + o1 + q],
-                        );
-                        for r in 0..4 {
-                            c0[r] += sp.w[m] * a0[r];
-                            c1[r] += sp.w[m] * a1[r];
-                        }
-                    }
-                    (horner(&c0), horner(&c1))
-                }
-            };
+        // value and d/dF from the two columns' (value, d/dt)
+        let finish = |q: usize, (v0, d0): (f64, f64), (v1, d1): (f64, f64)| {
             let d = (d0 + ws * (d1 - d0)) * scale;
             let mut v = v0 + ws * (v1 - v0);
             if q == H0 {
                 v += d * (force_n - fc);
             }
-            *o = (v, if force_n == fc || q == H0 { d } else { 0.0 });
+            (v, if force_n == fc || q == H0 { d } else { 0.0 })
+        };
+        // the node test outside the loop over the quantities, so that the node path (every
+        // constant-speed run) stays the short loop it was before the speed axis
+        match self.speed.node {
+            Some(i) => {
+                let nsc = self.nsc;
+                for (o, &q) in out.iter_mut().zip(qs.iter()) {
+                    *o = finish(
+                        q,
+                        horner(&self.coef[(o0 + q) * nsc + i]),
+                        horner(&self.coef[(o1 + q) * nsc + i]),
+                    );
+                }
+            }
+            None => {
+                for (o, &q) in out.iter_mut().zip(qs.iter()) {
+                    let [c0, c1] = self.blended(o0 + q, o1 + q);
+                    *o = finish(q, horner(&c0), horner(&c1));
+                }
+            }
         }
         out
     }
