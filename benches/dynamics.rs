@@ -22,7 +22,7 @@ use tribogear::dynamics::laws::{
     mesh_damping_n_s_per_m, plant_from_config, HertzLaw, LightLoad, MapLaw, StiffnessTable,
     SurrogateFilm,
 };
-use tribogear::dynamics::profile::{Profile, ProfilePoint};
+use tribogear::dynamics::profile::Profile;
 use tribogear::dynamics::run::{profile_start, run, run_profile, static_start, RunSettings};
 use tribogear::dynamics::{GearMesh, MeshLaw, Newmark};
 use tribogear::geometry::rpm_to_rad_s;
@@ -93,14 +93,11 @@ fn bench(c: &mut Criterion) {
     });
     // the run-up: one revolution at the mean speed, never at a speed node
     let (v0, v1) = (2450.0, 2850.0);
-    let tp = cfg.operating.pinion_torque_n_m;
-    let point = |t_s: f64, speed_rpm: f64| ProfilePoint {
-        t_s,
-        speed_rpm,
-        torque_n_m: tp,
-    };
-    let profile = Profile::new(
-        vec![point(0.0, v0), point(60.0 / (0.5 * (v0 + v1)), v1)],
+    let profile = Profile::ramp(
+        v0,
+        v1,
+        cfg.operating.pinion_torque_n_m,
+        60.0 / (0.5 * (v0 + v1)),
         "bench run-up",
     )
     .unwrap();

@@ -260,25 +260,27 @@ const BEARINGS: [(&str, usize, &str); 4] = [
 /// function a user applies afterwards (e.g. a_h = F_b / m_h for an effective housing mass).
 pub fn motion_channels(r: &Record) -> Vec<Channel> {
     let mut out = Vec::with_capacity(2 * NDOF + BEARINGS.len());
-    for (i, (dof, unit, what)) in DOFS.iter().enumerate() {
-        let rate = if *unit == "rad" { "rad/s" } else { "m/s" };
-        out.push(Channel {
-            name: format!("v_{dof}"),
-            units: rate,
-            long_name: format!("velocity of the {what} (integrator state)"),
-            values: r.velocity(i),
-            measured: true,
-        });
-    }
-    for (i, (dof, unit, what)) in DOFS.iter().enumerate() {
-        let acc = if *unit == "rad" { "rad/s^2" } else { "m/s^2" };
-        out.push(Channel {
-            name: format!("a_{dof}"),
-            units: acc,
-            long_name: format!("acceleration of the {what} (integrator state)"),
-            values: r.acceleration(i),
-            measured: true,
-        });
+    // (prefix, what, units of an angle / a length, the record's series)
+    type Series = fn(&Record, usize) -> Vec<f64>;
+    let kinds: [(&str, &str, [&'static str; 2], Series); 2] = [
+        ("v", "velocity", ["rad/s", "m/s"], Record::velocity),
+        (
+            "a",
+            "acceleration",
+            ["rad/s^2", "m/s^2"],
+            Record::acceleration,
+        ),
+    ];
+    for (prefix, kind, units, series) in kinds {
+        for (i, (dof, unit, what)) in DOFS.iter().enumerate() {
+            out.push(Channel {
+                name: format!("{prefix}_{dof}"),
+                units: units[usize::from(*unit != "rad")],
+                long_name: format!("{kind} of the {what} (integrator state)"),
+                values: series(r, i),
+                measured: true,
+            });
+        }
     }
     for (suffix, i, what) in BEARINGS {
         out.push(Channel {

@@ -521,7 +521,7 @@ fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
 fn revolution_cost_probe() {
     use std::sync::Arc;
     use tribogear::dynamics::laws::{mesh_damping_n_s_per_m, plant_from_config, SurrogateFilm};
-    use tribogear::dynamics::profile::{Profile, ProfilePoint};
+    use tribogear::dynamics::profile::Profile;
     use tribogear::dynamics::run::{profile_start, run, run_profile, static_start};
     use tribogear::dynamics::GearMesh;
     use tribogear::geometry::rpm_to_rad_s;
@@ -556,14 +556,11 @@ fn revolution_cost_probe() {
         cm,
         Some(0),
     );
-    let tp = cfg.operating.pinion_torque_n_m;
-    let point = |t_s: f64, speed_rpm: f64| ProfilePoint {
-        t_s,
-        speed_rpm,
-        torque_n_m: tp,
-    };
-    let profile = Profile::new(
-        vec![point(0.0, v0), point(60.0 / (0.5 * (v0 + v1)), v1)],
+    let profile = Profile::ramp(
+        v0,
+        v1,
+        cfg.operating.pinion_torque_n_m,
+        60.0 / (0.5 * (v0 + v1)),
         "probe run-up",
     )
     .unwrap();

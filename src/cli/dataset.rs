@@ -1,7 +1,7 @@
 //! `tribogear dataset`: labelled runs for fault-diagnosis research over a grid given by a
 //! spec file (library: `tribogear::dataset`; layout and measurements: docs/dataset.md).
 
-use super::maps::{default_map_path, load_or_build_map, parse_shard, stop_signal, RestoreSignals};
+use super::maps::{load_or_build_map, parse_shard, stop_signal, RestoreSignals};
 use super::progress::Progress;
 use super::{check_memory_budget, command_line, refuse_input_as_output, Interrupted};
 use anyhow::{Context, Result};
@@ -124,7 +124,6 @@ pub fn run(a: Args) -> Result<()> {
         .as_ref()
         .map(|m| m.1.display().to_string())
         .unwrap_or_else(|| "none".into());
-    let _ = default_map_path; // the map of the spec's configuration, as `simulate` finds it
     let inputs: Vec<&Path> = std::iter::once(spec_path)
         .chain(loaded.config_path.as_deref())
         .chain(map.as_ref().map(|m| m.1.as_path()))

@@ -623,7 +623,15 @@ fn window_plan(loaded: &LoadedSpec, s: &SimCase, cfg: &Config) -> WindowPlan {
             }
         }
         Drive::Constant { speed_rpm, .. } => {
-            let dt_s = std::f64::consts::TAU / (speed_rpm * std::f64::consts::TAU / 60.0) / per_rev;
+            // the step of the simulation (`CaseSetup`'s settings at this speed)
+            let dt_s = crate::dynamics::run::RunSettings {
+                omega_pinion_rad_s: crate::geometry::rpm_to_rad_s(*speed_rpm),
+                teeth_pinion: cfg.gear.teeth_pinion,
+                steps_per_mesh: cfg.simulation.steps_per_mesh,
+                transient_revolutions: 0.0,
+                revolutions: 0.0,
+            }
+            .dt_s();
             let window_s = match (spec.window.duration_s, spec.window.revolutions) {
                 (Some(d), _) => d,
                 (None, Some(r)) => r * 60.0 / speed_rpm,

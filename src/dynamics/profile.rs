@@ -176,12 +176,33 @@ impl Profile {
         torque_n_m: f64,
         duration_s: f64,
     ) -> Result<Self, ProfileError> {
-        let p = |t_s| ProfilePoint {
+        Self::ramp(
+            speed_rpm,
+            speed_rpm,
+            torque_n_m,
+            duration_s,
+            "constant profile",
+        )
+    }
+
+    /// A linear speed ramp from `speed0_rpm` to `speed1_rpm` over `duration_s` at the constant
+    /// torque `torque_n_m`, named `source_name`.
+    pub fn ramp(
+        speed0_rpm: f64,
+        speed1_rpm: f64,
+        torque_n_m: f64,
+        duration_s: f64,
+        source_name: &str,
+    ) -> Result<Self, ProfileError> {
+        let p = |t_s, speed_rpm| ProfilePoint {
             t_s,
             speed_rpm,
             torque_n_m,
         };
-        Self::new(vec![p(0.0), p(duration_s)], "constant profile")
+        Self::new(
+            vec![p(0.0, speed0_rpm), p(duration_s, speed1_rpm)],
+            source_name,
+        )
     }
 
     /// Parse a TOML profile: `[[point]]` tables with `t_s`, `speed_rpm`, `torque_n_m`.
