@@ -174,3 +174,74 @@ fn truncated_foreign_and_mismatched_maps_give_clear_errors() {
     same.dynamics.mesh_damping_ratio = 0.05;
     map.check_physics(&same, "m.h5").unwrap();
 }
+
+/// `maps verify` (src/maps/verify.rs) on the tiny map, and on the tiny map with every mu
+/// shifted by 5 % of its largest |mu| (an error no discretisation of the reference explains):
+/// the error beyond the reference's resolution never exceeds the raw error; equals it where no
+/// sample is above its bound; the samples above a bound were solved again on the refined grid
+/// (257 -> 513 nodes), which differs from the reference (resolution > 0); the gross error
+/// stays beyond the bound after the reference's resolution is taken off. Mutations: the
+/// refined solve on the reference's own grid (resolution 0) or `beyond_resolution` returning
+/// 0 make this test fail.
+#[test]
+fn verify_reports_the_error_beyond_the_reference_resolution() {
+    use tribogear::maps::verify::{verify_map, VerifyOptions, BOUNDS};
+    let cfg = tiny();
+    let map = build(&cfg, None);
+    let opts = VerifyOptions {
+        samples: 10,
+        speed_samples: 0,
+        seed: 3,
+    };
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let r = verify_map(&cfg, &map, opts, &|_, _| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(r.solver_nodes, 257);
+    assert_eq!(r.refined_solver_nodes, 513);
+    assert_eq!(
+        calls.into_inner(),
+        r.samples + r.refined_samples,
+        "one progress call per solve"
+    );
+    let mut above_any = 0;
+    for (name, _) in BOUNDS {
+        let q = &r.quantities[name];
+        assert!(
+            q.max_rel_err_beyond_solver_resolution <= q.max_rel_err,
+            "{name}"
+        );
+        if q.above_bound == 0 {
+            assert_eq!(
+                q.max_rel_err_beyond_solver_resolution, q.max_rel_err,
+                "{name}"
+            );
+        }
+        above_any = above_any.max(q.above_bound);
+    }
+    assert!(r.refined_samples >= above_any);
+    let mut bad = map.clone();
+    let mu_max = bad.tdc[5].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for v in bad.tdc[5].iter_mut() {
+        // away from zero, so |mu| moves by the same amount
+        *v += 0.05 * mu_max * v.signum();
+    }
+    let r = verify_map(&cfg, &bad, opts, &|_, _| {}).unwrap();
+    let mu = &r.quantities["mu"];
+    assert_eq!(
+        mu.above_bound, r.samples,
+        "every sample off by 5 % of max |mu|"
+    );
+    assert!(r.refined_samples == r.samples);
+    assert!(
+        mu.solver_resolution_at_worst > 0.0,
+        "the refined solve differs from the reference"
+    );
+    assert!(
+        mu.max_rel_err_beyond_solver_resolution > 5e-3
+            && mu.max_rel_err_beyond_solver_resolution
+                >= mu.max_rel_err - 2.0 * mu.solver_resolution_at_worst - 1e-12,
+        "{mu:?}"
+    );
+}

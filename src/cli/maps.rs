@@ -10,9 +10,9 @@ use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 use tribogear::config::Config;
 use tribogear::geometry::GearPair;
-use tribogear::maps::build::{solve_point, solve_points_until, PointSolver};
+use tribogear::maps::build::{solve_points_until, PointSolver};
 use tribogear::maps::store::ContactMap;
-use tribogear::maps::MapLookup;
+use tribogear::maps::verify::{verify_map, ErrStat, VerifyOptions, BOUNDS};
 
 #[derive(Debug, clap::Subcommand)]
 pub enum Command {
@@ -604,58 +604,6 @@ fn info(a: InfoArgs) -> Result<()> {
     Ok(())
 }
 
-/// Small deterministic generator (splitmix64) so verification samples are reproducible
-/// without a dependency.
-struct SplitMix(u64);
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-#[derive(Serialize, Default, Clone, Copy)]
-struct ErrStat {
-    max_rel_err: f64,
-    rms_rel_err: f64,
-    /// Samples whose map value, solver value or error is not finite (NaN): failures,
-    /// kept out of max and rms.
-    non_finite: usize,
-    /// Where the largest error is: (pinion speed rpm, tooth load N, mesh position m).
-    worst_at: [f64; 3],
-    #[serde(skip)]
-    sum_sq: f64,
-    #[serde(skip)]
-    n: usize,
-}
-
-/// Relative errors are taken against max(|exact|, FLOOR x the largest |value| of that
-/// quantity in the map): quantities that pass through zero (mu at the pitch point in pure
-/// rolling, h0 where the film and the elastic approach cancel) would otherwise report
-/// meaningless relative errors of a tiny absolute error.
-const REL_ERR_FLOOR: f64 = 0.02;
-
-impl ErrStat {
-    fn add(&mut self, approx: f64, exact: f64, scale: f64, at: [f64; 3]) {
-        let e = ((approx - exact) / exact.abs().max(REL_ERR_FLOOR * scale)).abs();
-        if !e.is_finite() {
-            // f64::max ignores NaN: counted here, or a NaN map would score "no error"
-            self.non_finite += 1;
-            return;
-        }
-        if e > self.max_rel_err || self.n == 0 {
-            self.worst_at = at;
-        }
-        self.max_rel_err = self.max_rel_err.max(e);
-        self.sum_sq += e * e;
-        self.n += 1;
-        self.rms_rel_err = (self.sum_sq / self.n as f64).sqrt();
-    }
-}
-
 fn verify(a: VerifyArgs) -> Result<()> {
     let cfg = load_config(a.config.config.as_deref())?;
     let path = a
@@ -663,11 +611,26 @@ fn verify(a: VerifyArgs) -> Result<()> {
         .unwrap_or_else(|| default_map_path(a.config.config.as_deref(), &cfg));
     let map = read_map(&path)?;
     map.check_physics(&cfg, &path.display().to_string())?;
-    let report = verify_map(&cfg, &map, a.samples, a.speed_samples, a.seed)?;
+    let opts = VerifyOptions {
+        samples: a.samples,
+        speed_samples: a.speed_samples,
+        seed: a.seed,
+    };
+    let progress = super::progress::Progress::new("maps verify", "solves");
+    let report = verify_map(&cfg, &map, opts, &|done, total| {
+        progress.set(done as u64, total as u64)
+    })?;
+    progress.finish();
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         println!("maps verify {}: {} samples", path.display(), report.samples);
+        println!(
+            "  (relative to max(|exact|, {} x the map's largest value); samples above a bound \
+             are solved again with {} instead of {} EHL nodes: \"beyond resolution\" is the \
+             error in excess of the reference's own discretisation error)",
+            report.rel_err_floor_fraction_of_max, report.refined_solver_nodes, report.solver_nodes
+        );
         let print = |q: &std::collections::BTreeMap<String, ErrStat>| {
             for (k, v) in q {
                 let bound = BOUNDS.iter().find(|b| b.0 == k).map(|b| b.1);
@@ -677,7 +640,17 @@ fn verify(a: VerifyArgs) -> Result<()> {
                     v.rms_rel_err,
                     match bound {
                         Some(b) if v.max_rel_err <= b => format!("  (bound {b:.1e}: met)"),
-                        Some(b) => format!("  (bound {b:.1e}: EXCEEDED)"),
+                        Some(b) => format!(
+                            "  (bound {b:.1e}: exceeded at {} samples; beyond the solver's \
+                             resolution {:.3e}: {})",
+                            v.above_bound,
+                            v.max_rel_err_beyond_solver_resolution,
+                            if v.max_rel_err_beyond_solver_resolution <= b {
+                                "met"
+                            } else {
+                                "EXCEEDED"
+                            }
+                        ),
                         None => String::new(),
                     },
                     if v.non_finite > 0 {
@@ -706,7 +679,7 @@ fn verify(a: VerifyArgs) -> Result<()> {
         .quantities
         .iter()
         .filter(|(_, v)| v.non_finite > 0)
-        .map(|(k, v)| format!("{k} ({} of {})", v.non_finite, v.n + v.non_finite))
+        .map(|(k, v)| format!("{k} ({} of {})", v.non_finite, v.n() + v.non_finite))
         .collect();
     if !bad.is_empty() {
         bail!(
@@ -716,192 +689,4 @@ fn verify(a: VerifyArgs) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// Accuracy bounds of the lookup (tracker issue 14): h0, h_c, mu 0.5 %, k_c 2 %, relative
-/// (with the floor [`REL_ERR_FLOOR`]); reported, not enforced.
-const BOUNDS: [(&str, f64); 4] = [("h0", 5e-3), ("h_c", 5e-3), ("mu", 5e-3), ("k_c", 2e-2)];
-
-#[derive(Serialize)]
-struct VerifyReport {
-    samples: usize,
-    /// see [`REL_ERR_FLOOR`]
-    rel_err_floor_fraction_of_max: f64,
-    /// Bounds of tracker issue 14 (max relative error).
-    bounds: std::collections::BTreeMap<String, f64>,
-    quantities: std::collections::BTreeMap<String, ErrStat>,
-    /// Speeds between the map's speed nodes that were sampled (rpm): the middle of each speed
-    /// cell in ln speed.
-    off_node_speeds_rpm: Vec<f64>,
-    off_node_samples: usize,
-    /// Errors of the samples at `off_node_speeds_rpm` alone.
-    off_node_quantities: std::collections::BTreeMap<String, ErrStat>,
-}
-
-fn verify_map(
-    cfg: &Config,
-    map: &ContactMap,
-    samples: usize,
-    speed_samples: usize,
-    seed: u64,
-) -> Result<VerifyReport> {
-    let pair = GearPair::from_config(cfg)?;
-    let solver = PointSolver::new(cfg, &pair);
-    let g = &map.grid;
-    let speed = g.speeds_rpm[0];
-    let mut lub = MapLookup::new(map, speed, true, false)?;
-    let dry = MapLookup::new(map, speed, false, false)?;
-    // points (speed, F, s): random (ln speed, ln F, s) inside the axes, cell centres along the
-    // load-position diagonal at the first speed, and random (ln F, s) at the middle of every
-    // speed cell (in ln speed)
-    let mut rng = SplitMix(seed);
-    let (ul, uh) = (g.loads_n[0].ln(), g.loads_n[g.loads_n.len() - 1].ln());
-    let (sl, sh) = (g.positions_m[0], g.positions_m[g.positions_m.len() - 1]);
-    let ns = g.speeds_rpm.len();
-    let (xl, xh) = (g.speeds_rpm[0].ln(), g.speeds_rpm[ns - 1].ln());
-    let mut pts: Vec<(f64, f64, f64)> = (0..samples)
-        .map(|_| {
-            (
-                // one speed: no draw, so a one-speed map gets the samples it always got
-                if ns == 1 {
-                    speed
-                } else {
-                    (xl + (xh - xl) * rng.next_f64()).exp()
-                },
-                (ul + (uh - ul) * rng.next_f64()).exp(),
-                sl + (sh - sl) * rng.next_f64(),
-            )
-        })
-        .collect();
-    let off_node_speeds: Vec<f64> = g
-        .speeds_rpm
-        .windows(2)
-        .map(|w| (w[0] * w[1]).sqrt())
-        .collect();
-    for &sp in &off_node_speeds {
-        for _ in 0..speed_samples {
-            pts.push((
-                sp,
-                (ul + (uh - ul) * rng.next_f64()).exp(),
-                sl + (sh - sl) * rng.next_f64(),
-            ));
-        }
-    }
-    let (nl, np) = (g.loads_n.len(), g.positions_m.len());
-    for c in 0..nl.min(np) - 1 {
-        let j = c * (nl - 1) / (nl.min(np) - 1);
-        let k = c * (np - 1) / (nl.min(np) - 1);
-        let j = j.min(nl - 2);
-        let k = k.min(np - 2);
-        pts.push((
-            speed,
-            (g.loads_n[j] * g.loads_n[j + 1]).sqrt(),
-            0.5 * (g.positions_m[k] + g.positions_m[k + 1]),
-        ));
-    }
-    let pb = ProgressBar::new(pts.len() as u64);
-    let results: Vec<_> = {
-        use rayon::prelude::*;
-        pts.par_iter()
-            .map_init(
-                || solver.workspace(),
-                |ws, &(rpm, f, s)| {
-                    // a one-point grid at the sample reuses the exact map-building code path
-                    let one = tribogear::maps::MapGrid {
-                        speeds_rpm: vec![rpm],
-                        loads_n: vec![f],
-                        positions_m: vec![s],
-                        cracks: vec![0.0],
-                    };
-                    let r = solve_point(&solver, ws, &one, 0);
-                    pb.inc(1);
-                    (rpm, f, s, r)
-                },
-            )
-            .collect()
-    };
-    pb.finish_and_clear();
-    let mut q = std::collections::BTreeMap::<String, ErrStat>::new();
-    let mut q_off = std::collections::BTreeMap::<String, ErrStat>::new();
-    let mut off_samples = 0;
-    let amax = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let kc_max = map.tdc[1].iter().fold(0.0f64, |m, c| m.max(1.0 / c));
-    let kcd_max = map.ddc[1].iter().fold(0.0f64, |m, c| m.max(1.0 / c));
-    let sc = [
-        amax(&map.tdc[0]),
-        kc_max,
-        amax(&map.tdc[2]),
-        amax(&map.tdc[3]),
-        amax(&map.tdc[4]),
-        amax(&map.tdc[5]),
-        amax(&map.tdc[6]),
-        amax(&map.ddc[0]),
-        kcd_max,
-        amax(&map.tdc[7]),
-        map.tdc[8].iter().fold(0.0f64, |m, c| m.max(1.0 / c)),
-    ];
-    for (rpm, f, s, r) in results {
-        let l = r
-            .lubricated
-            .map_err(anyhow::Error::msg)
-            .with_context(|| format!("solver failed at {rpm} rpm, F = {f} N, s = {s} m"))?;
-        lub.set_speed_rpm(rpm)?;
-        let m = lub.sample(f, s)?;
-        let off = off_node_speeds.contains(&rpm);
-        off_samples += off as usize;
-        let mut add = |name: &str, approx: f64, exact: f64, scale: f64| {
-            q.entry(name.to_string())
-                .or_default()
-                .add(approx, exact, scale, [rpm, f, s]);
-            if off {
-                q_off
-                    .entry(name.to_string())
-                    .or_default()
-                    .add(approx, exact, scale, [rpm, f, s]);
-            }
-        };
-        add("h0", m.h0_m, l.h0_m, sc[0]);
-        add(
-            "k_c",
-            1.0 / m.compliance_m_per_n,
-            1.0 / l.compliance_m_per_n,
-            sc[1],
-        );
-        add("h_c", m.h_c_m, l.h_c_m, sc[2]);
-        add("h_min", m.h_min_m, l.h_min_m, sc[3]);
-        add("h_c_upper", m.h_c_upper_m, l.h_c_upper_m, sc[4]);
-        add("mu", m.mu, l.mu.abs(), sc[5]); // the map point holds the signed value
-        add("p_max", m.p_max_pa, l.p_max_pa, sc[6]);
-        add(
-            "squeeze",
-            m.squeeze_damping_n_s_per_m,
-            l.squeeze_damping_n_s_per_m,
-            sc[9],
-        );
-        add(
-            "dynamic_k_c",
-            1.0 / m.dynamic_compliance_m_per_n,
-            1.0 / l.dynamic_compliance_m_per_n,
-            sc[10],
-        );
-        if let Some(Ok(d)) = r.dry {
-            let m = dry.sample(f, s)?;
-            add("dry_h0", m.h0_m, d.h0_m, sc[7]);
-            add(
-                "dry_k_c",
-                1.0 / m.compliance_m_per_n,
-                1.0 / d.compliance_m_per_n,
-                sc[8],
-            );
-        }
-    }
-    Ok(VerifyReport {
-        samples: q.get("h0").map(|e| e.n).unwrap_or(0),
-        rel_err_floor_fraction_of_max: REL_ERR_FLOOR,
-        bounds: BOUNDS.iter().map(|(k, b)| (k.to_string(), *b)).collect(),
-        quantities: q,
-        off_node_speeds_rpm: off_node_speeds,
-        off_node_samples: off_samples,
-        off_node_quantities: q_off,
-    })
 }

@@ -12,6 +12,7 @@
 //! * [`store`]: HDF5 write/read, merge of shards, the physics hash.
 //! * [`integrity`]: checksums and the checks a map passes before use.
 //! * [`lookup`]: fast interpolation for the time loop.
+//! * [`verify`]: the lookup against fresh solves off the nodes (`maps verify`).
 
 pub mod build;
 pub mod grid;
@@ -19,6 +20,7 @@ pub mod integrity;
 pub mod lookup;
 pub mod map;
 pub mod store;
+pub mod verify;
 
 pub use build::{solve_point, PointResult};
 pub use grid::MapGrid;
