@@ -10,7 +10,7 @@ pub mod sweep;
 
 use crate::analysis::spectrum::{amplitude_spectrum, Spectrum};
 use crate::config::{Config, ContactModel, LimitLineShape, SeverityReference};
-use crate::dynamics::case::{simulate, static_mesh_stiffness, CaseError};
+use crate::dynamics::case::{simulate_in, static_mesh_stiffness, CaseCache, CaseError};
 use crate::dynamics::modes::{linearisation, RESONANCE_MIN_MESH_ENERGY};
 use crate::dynamics::run::Record;
 use crate::geometry::GearPair;
@@ -167,12 +167,13 @@ pub fn findings(cfg: &Config, map: &ContactMap) -> Result<Findings, CaseError> {
     let f_mesh = f_pinion * cfg.gear.teeth_pinion as f64;
     let mut runs = Vec::new();
     let mut tdc70 = None;
+    let cache = CaseCache::new(Some(map));
     for model in [ContactModel::Ddc, ContactModel::Tdc] {
         for &crack in &CRACKS {
             let mut c = cfg.clone();
             c.simulation.model = model;
             c.crack.severity = crack;
-            let sim = simulate(&c, Some(map), |_, _| {})?;
+            let sim = simulate_in(&cache, &c, None, |_, _| {})?;
             let r = &sim.record;
             let (film, mu) = second_dtc(r, &pair, omega);
             runs.push(RunIndicators {

@@ -584,3 +584,72 @@ fn revolution_cost_probe() {
     }
     eprintln!("run-up {run_up}: {runs} runs, {steps} steps, {iterations} Newton iterations");
 }
+
+/// The cases of a study share their structures and map laws through one
+/// `dynamics::case::CaseCache` (src/dynamics/case.rs): each case must still give, bit for bit,
+/// what `simulate` gives it alone (a fresh set-up): TDC, DDC and traditional, cracks 0 and 0.7,
+/// node and off-node speeds, two torques, a run-up profile, the same case twice; and the laws
+/// are built once per (crack, contact), not per case. Mutations: a cached law not moved to
+/// the case's speed, or a cache key without the crack severity, make this test fail.
+#[test]
+fn cases_sharing_a_cache_equal_fresh_simulations_bit_for_bit() {
+    use std::sync::Arc;
+    use tribogear::config::ContactModel;
+    use tribogear::dynamics::case::{simulate, simulate_in, simulate_profile, CaseCache};
+    use tribogear::dynamics::profile::Profile;
+    let mut cfg = tiny(&[1600.0, 2400.0, 3800.0]);
+    (
+        cfg.simulation.transient_revolutions,
+        cfg.simulation.revolutions,
+    ) = (0.25, 0.5);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let cache = CaseCache::new(Some(&map));
+    let bits = |r: &tribogear::dynamics::run::Record| {
+        let mut v: Vec<u64> = r.t.iter().chain(&r.dte).map(|x| x.to_bits()).collect();
+        for (f, (m, h)) in r.tooth_force.iter().zip(r.mu.iter().zip(&r.h_c)) {
+            v.extend(f.iter().chain(m).chain(h).map(|x| x.to_bits()));
+        }
+        v
+    };
+    let run_up = Arc::new(Profile::ramp(1700.0, 3000.0, 400.0, 0.01, "test run-up").unwrap());
+    let mut cases = Vec::new();
+    for model in [
+        ContactModel::Tdc,
+        ContactModel::Ddc,
+        ContactModel::Traditional,
+    ] {
+        for crack in [0.0, 0.7] {
+            for (rpm, torque) in [(2400.0, 500.0), (2000.0, 300.0), (3100.0, 500.0)] {
+                cases.push((model, crack, rpm, torque, false));
+            }
+        }
+    }
+    cases.push((ContactModel::Tdc, 0.7, 2400.0, 500.0, true));
+    cases.push((ContactModel::Tdc, 0.7, 2000.0, 300.0, false)); // again
+    for &(model, crack, rpm, torque, profile) in &cases {
+        let mut c = cfg.clone();
+        c.simulation.model = model;
+        c.crack.severity = crack;
+        c.operating.pinion_speed_rpm = rpm;
+        c.operating.pinion_torque_n_m = torque;
+        let p = profile.then(|| run_up.clone());
+        let shared = simulate_in(&cache, &c, p.clone(), |_, _| {}).unwrap();
+        let fresh = match p {
+            None => simulate(&c, Some(&map), |_, _| {}).unwrap(),
+            Some(p) => simulate_profile(&c, Some(&map), p, |_, _| {}).unwrap(),
+        };
+        let what = format!("{model:?}, crack {crack}, {rpm} rpm, {torque} N m, profile {profile}");
+        assert!(shared.record.t.len() > 100, "{what}");
+        assert!(
+            bits(&shared.record) == bits(&fresh.record),
+            "{what}: record differs"
+        );
+        assert_eq!(
+            shared.k_model_mean_n_per_m.to_bits(),
+            fresh.k_model_mean_n_per_m.to_bits(),
+            "{what}"
+        );
+    }
+    // laws: TDC (lubricated) and DDC/traditional (dry) at cracks 0 and 0.7
+    assert_eq!(cache.laws_built(), 4);
+}

@@ -5,7 +5,7 @@ use super::index::{index_path, write_index, IndexRow};
 use super::{ChannelInfo, Dataset, DatasetError, Drive, Manifest, SimCase};
 use crate::analysis::resample::{add_noise, stream_of, Resampler};
 use crate::config::ContactModel;
-use crate::dynamics::case::{simulate, simulate_profile, Simulation};
+use crate::dynamics::case::{simulate_in, CaseCache, Simulation};
 use crate::io::h5::{H5Reader, H5Writer};
 use crate::maps::ContactMap;
 use crate::output::{daq_channels, put_provenance};
@@ -79,13 +79,15 @@ pub fn run_dataset(
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| file_err(out, format!("thread pool: {e}")))?;
+    // what the simulations share (structures, map laws), built once for all of them
+    let cache = CaseCache::new(map);
     let results: Vec<Option<SimOutcome>> = pool.install(|| {
         sims.par_iter()
             .map(|s| {
                 if stopped() {
                     return Ok(None);
                 }
-                let r = run_sim(ds, map, out, s)?;
+                let r = run_sim(ds, &cache, out, s)?;
                 let n = done.fetch_add(r.rows.len() as u64, Ordering::SeqCst) + r.rows.len() as u64;
                 progress(n, total);
                 Ok(Some(r))
@@ -190,7 +192,7 @@ fn kept_row(ds: &Dataset, path: &Path) -> Result<IndexRow, DatasetError> {
 
 fn run_sim(
     ds: &Dataset,
-    map: Option<&ContactMap>,
+    cache: &CaseCache,
     out: &Path,
     s: &SimCase,
 ) -> Result<SimOutcome, DatasetError> {
@@ -222,12 +224,11 @@ fn run_sim(
     }
     let plan = ds.plan(s);
     let cfg = s.config(&ds.loaded.config, plan.revolutions);
-    let map = map.filter(|_| s.model != ContactModel::Hertz);
-    let sim = match &s.drive {
-        Drive::Constant { .. } => simulate(&cfg, map, |_, _| {}),
-        Drive::Profile { profile, .. } => simulate_profile(&cfg, map, profile.clone(), |_, _| {}),
-    }
-    .map_err(|e| DatasetError::Simulate {
+    let profile = match &s.drive {
+        Drive::Constant { .. } => None,
+        Drive::Profile { profile, .. } => Some(profile.clone()),
+    };
+    let sim = simulate_in(cache, &cfg, profile, |_, _| {}).map_err(|e| DatasetError::Simulate {
         sim: s.index,
         label: s.label(),
         source: Box::new(e),
@@ -250,7 +251,8 @@ fn run_sim(
             ),
         });
     }
-    let map_hash = if map.is_some() {
+    // the Hertz model runs without the map
+    let map_hash = if cache.map().is_some() && s.model != ContactModel::Hertz {
         ds.map_hash.as_str()
     } else {
         "none"

@@ -71,6 +71,91 @@ pub enum CaseError {
     },
 }
 
+/// What the cases of one study share, built once and reused: the structural stiffness of a
+/// crack severity (tooth models, the k_li table), the mean healthy mesh stiffness, and the map
+/// laws of a (crack, contact) pair over one map. A dataset or sweep runs many simulations that
+/// differ only in speed, torque or window; each would otherwise rebuild these (on the envelope
+/// map about 0.25 s of CPU per simulation, more than four revolutions of the time loop). The
+/// reuse changes no number: entries are keyed by the whole configuration but the operating
+/// point and the simulation window (which none of them reads), and a cached map law is
+/// cloned and moved to the case's speed, which answers as a law built there bit for bit
+/// (tests/maps_speed.rs, `a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit`).
+/// Thread-safe: each entry is built once, by the first case that needs it.
+pub struct CaseCache<'m> {
+    map: Option<&'m ContactMap>,
+    structures: Keyed<(MeshStiffness, StiffnessTable)>,
+    k_means: Keyed<f64>,
+    /// (behind a lock: a law's memos are cells, so a law is Send but not Sync; it is only
+    /// cloned from there)
+    laws: Keyed<std::sync::Mutex<MapLaw>>,
+    /// The lubricated and the dry view of the map (their tables shared by every law's clone).
+    lookups: Keyed<std::sync::Mutex<MapLookup>>,
+}
+
+/// Entries by key, each behind its own lock so that different keys build in parallel.
+type Keyed<V> =
+    std::sync::Mutex<std::collections::HashMap<String, Arc<std::sync::Mutex<Option<Arc<V>>>>>>;
+
+impl<'m> CaseCache<'m> {
+    /// An empty cache for cases over `map` (`None`: models without a map only).
+    pub fn new(map: Option<&'m ContactMap>) -> Self {
+        Self {
+            map,
+            structures: Default::default(),
+            k_means: Default::default(),
+            laws: Default::default(),
+            lookups: Default::default(),
+        }
+    }
+
+    /// The map of the cases.
+    pub fn map(&self) -> Option<&'m ContactMap> {
+        self.map
+    }
+
+    /// Number of map laws built so far (each is built once per key).
+    pub fn laws_built(&self) -> usize {
+        let m = self.laws.lock().expect("case cache lock");
+        m.values()
+            .filter(|slot| slot.lock().expect("case cache slot").is_some())
+            .count()
+    }
+}
+
+/// The entry of `key` in `m`, built by `build` if it is not there yet.
+fn cached<V>(
+    m: &Keyed<V>,
+    key: String,
+    build: impl FnOnce() -> Result<V, CaseError>,
+) -> Result<Arc<V>, CaseError> {
+    let slot = m
+        .lock()
+        .expect("case cache lock")
+        .entry(key)
+        .or_default()
+        .clone();
+    let mut entry = slot.lock().expect("case cache slot");
+    if let Some(v) = &*entry {
+        return Ok(v.clone());
+    }
+    let v = Arc::new(build()?);
+    *entry = Some(v.clone());
+    Ok(v)
+}
+
+/// The configuration as a cache key, without what no cached entry reads: the operating point
+/// (speed, torque) and the simulation section (model, step, window).
+fn case_key(cfg: &Config) -> String {
+    let mut c = cfg.clone();
+    c.operating.pinion_speed_rpm = 0.0;
+    c.operating.pinion_torque_n_m = 0.0;
+    c.simulation.model = ContactModel::Hertz;
+    c.simulation.steps_per_mesh = 0;
+    c.simulation.transient_revolutions = 0.0;
+    c.simulation.revolutions = 0.0;
+    serde_json::to_string(&c).expect("a configuration serialises")
+}
+
 /// The traditional model's pair stiffness: the dry contact stiffness at the quasi-static tooth
 /// force of the static load sharing, in series with k_li, tabulated along the path for the
 /// healthy and the cracked tooth (each with healthy neighbours) and fixed for the run.
@@ -111,14 +196,34 @@ enum ModelLaw {
 /// The pair law `cfg.simulation.model` runs with on the structure of `cs` (built from `cfg`):
 /// the constant Hertz contact, the traditional table (dry contact stiffness fixed at the
 /// quasi-static tooth force T_p / r_bp), or the map law. `map` is needed except for `hertz`.
-fn model_law(
-    cfg: &Config,
-    cs: &CaseSetup,
-    map: Option<&ContactMap>,
-) -> Result<ModelLaw, CaseError> {
+fn model_law(cache: &CaseCache, cfg: &Config, cs: &CaseSetup) -> Result<ModelLaw, CaseError> {
     let model = cfg.simulation.model;
     let mu = cfg.dynamics.dry_friction_coefficient;
-    let map = || map.ok_or(CaseError::NeedsMap(model));
+    let map_law = |table: &StiffnessTable, lubricated: bool| -> Result<MapLaw, CaseError> {
+        let map = cache.map.ok_or(CaseError::NeedsMap(model))?;
+        map.check_physics(cfg, "(given map)")?;
+        let key = format!("{}|lubricated={lubricated}", case_key(cfg));
+        let built = cached(&cache.laws, key, || {
+            // the lookup's tables do not depend on the crack: one copy for all laws
+            let clamp = cfg.maps.clamp;
+            let key = format!("lubricated={lubricated}|clamp={clamp}");
+            let rpm = cfg.operating.pinion_speed_rpm;
+            let lookup = cached(&cache.lookups, key, || {
+                Ok(std::sync::Mutex::new(MapLookup::new(
+                    map, rpm, lubricated, clamp,
+                )?))
+            })?;
+            let mut lookup = lookup.lock().expect("cached lookup").clone();
+            lookup.set_speed_rpm(rpm)?;
+            map_law_over(cfg, lookup, table.clone(), lubricated).map(std::sync::Mutex::new)
+        })?;
+        let mut law = built.lock().expect("cached law").clone();
+        let rpm = cfg.operating.pinion_speed_rpm;
+        // the lookup first: outside the map's speeds it fails as a law built there would
+        law.lookup.set_speed_rpm(rpm)?;
+        law.set_speed_rpm(rpm)?;
+        Ok(law)
+    };
     Ok(match model {
         ContactModel::Hertz => ModelLaw::Table(HertzLaw {
             table: cs.table.clone(),
@@ -126,7 +231,7 @@ fn model_law(
             mu,
         }),
         ContactModel::Traditional => {
-            let dry = map_law(cfg, map()?, cs.table.clone(), false)?;
+            let dry = map_law(&cs.table, false)?;
             let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
             ModelLaw::Table(HertzLaw {
                 table: traditional_table(&cs.pair, &cs.table, &dry, f_static)?,
@@ -134,12 +239,9 @@ fn model_law(
                 mu,
             })
         }
-        ContactModel::Ddc | ContactModel::Tdc => ModelLaw::Map(Box::new(map_law(
-            cfg,
-            map()?,
-            cs.table.clone(),
-            model == ContactModel::Tdc,
-        )?)),
+        ContactModel::Ddc | ContactModel::Tdc => {
+            ModelLaw::Map(Box::new(map_law(&cs.table, model == ContactModel::Tdc)?))
+        }
     })
 }
 
@@ -212,14 +314,28 @@ pub struct CaseSetup {
 impl CaseSetup {
     /// Set up the case of `cfg`.
     pub fn new(cfg: &Config) -> Result<Self, CaseError> {
-        let structure = MeshStiffness::from_config(cfg, cfg.crack.severity)?;
+        Self::new_in(&CaseCache::new(None), cfg)
+    }
+
+    /// [`Self::new`] with the structure and the mean healthy stiffness from `cache`.
+    pub fn new_in(cache: &CaseCache, cfg: &Config) -> Result<Self, CaseError> {
+        let built = cached(&cache.structures, case_key(cfg), || {
+            let structure = MeshStiffness::from_config(cfg, cfg.crack.severity)?;
+            let table =
+                StiffnessTable::new(&structure, TABLE_POINTS).map_err(crate::Error::from)?;
+            Ok((structure, table))
+        })?;
+        let (structure, table) = (built.0.clone(), built.1.clone());
         let pair = structure.pair.clone();
-        let k_mean = MeshStiffness::from_config(cfg, 0.0)?
-            .revolution(cfg.stiffness.samples_per_mesh)
-            .map_err(crate::Error::from)?
-            .stats()
-            .mean;
-        let table = StiffnessTable::new(&structure, TABLE_POINTS).map_err(crate::Error::from)?;
+        let mut healthy = cfg.clone();
+        healthy.crack.severity = 0.0;
+        let k_mean = *cached(&cache.k_means, case_key(&healthy), || {
+            Ok(MeshStiffness::from_config(cfg, 0.0)?
+                .revolution(cfg.stiffness.samples_per_mesh)
+                .map_err(crate::Error::from)?
+                .stats()
+                .mean)
+        })?;
         let plant = plant_from_config(cfg, &pair, k_mean);
         let settings = RunSettings {
             omega_pinion_rad_s: rpm_to_rad_s(cfg.operating.pinion_speed_rpm),
@@ -262,14 +378,26 @@ pub fn map_law(
     lubricated: bool,
 ) -> Result<MapLaw, CaseError> {
     map.check_physics(cfg, "(given map)")?;
+    let lookup = MapLookup::new(
+        map,
+        cfg.operating.pinion_speed_rpm,
+        lubricated,
+        cfg.maps.clamp,
+    )?;
+    map_law_over(cfg, lookup, table, lubricated)
+}
+
+/// [`map_law`] over `lookup` (a view of the map of `cfg`, lubricated or dry as `lubricated`
+/// says, at the speed of `cfg`).
+fn map_law_over(
+    cfg: &Config,
+    lookup: MapLookup,
+    table: StiffnessTable,
+    lubricated: bool,
+) -> Result<MapLaw, CaseError> {
     let pair = GearPair::from_config(cfg).map_err(crate::Error::from)?;
     let law = MapLaw::new(
-        MapLookup::new(
-            map,
-            cfg.operating.pinion_speed_rpm,
-            lubricated,
-            cfg.maps.clamp,
-        )?,
+        lookup,
         table,
         (!lubricated).then_some(cfg.dynamics.dry_friction_coefficient),
         &LightLoad::from_config(cfg, &pair),
@@ -315,22 +443,34 @@ fn simulate_with(
     profile: Option<Arc<Profile>>,
     progress: impl FnMut(u64, u64),
 ) -> Result<Simulation, CaseError> {
+    simulate_in(&CaseCache::new(map), cfg, profile, progress)
+}
+
+/// [`simulate`] (`profile`: [`simulate_profile`]) over the map of `cache`, with the structure
+/// and the map laws from `cache`: the same numbers, bit for bit, without rebuilding what the
+/// cases of a study share ([`CaseCache`]).
+pub fn simulate_in(
+    cache: &CaseCache,
+    cfg: &Config,
+    profile: Option<Arc<Profile>>,
+    progress: impl FnMut(u64, u64),
+) -> Result<Simulation, CaseError> {
     // a profile run starts at the profile's first speed (the map law is built there)
     let at_start = super::profile::start_config(cfg, profile.as_deref());
     let cfg: &Config = &at_start;
     let model = cfg.simulation.model;
-    let mut cs = CaseSetup::new(cfg)?;
+    let mut cs = CaseSetup::new_in(cache, cfg)?;
     if let Some(p) = &profile {
         cs.settings = profile_settings(cfg, p);
     }
     let profile = profile.as_ref();
     // two pair-law types: a linear tabulated stiffness (hertz, traditional) and the map law
     // (tdc, ddc); each runs the same monomorphised time loop
-    let (record, wall_s) = match model_law(cfg, &cs, map)? {
+    let (record, wall_s) = match model_law(cache, cfg, &cs)? {
         ModelLaw::Table(law) => integrate(cfg, &cs, profile, law, progress)?,
         ModelLaw::Map(law) => integrate(cfg, &cs, profile, *law, progress)?,
     };
-    let k_model_mean_n_per_m = static_mesh_stiffness(cfg, model, map)?.mean_n_per_m;
+    let k_model_mean_n_per_m = static_mesh_stiffness_in(cache, cfg, model)?.mean_n_per_m;
     Ok(Simulation {
         record,
         settings: cs.settings,
@@ -352,15 +492,24 @@ pub fn static_mesh_stiffness(
     model: ContactModel,
     map: Option<&ContactMap>,
 ) -> Result<super::linearise::StaticMeshStiffness, CaseError> {
+    static_mesh_stiffness_in(&CaseCache::new(map), cfg, model)
+}
+
+/// [`static_mesh_stiffness`] over the map of `cache`, with its structures and laws.
+pub fn static_mesh_stiffness_in(
+    cache: &CaseCache,
+    cfg: &Config,
+    model: ContactModel,
+) -> Result<super::linearise::StaticMeshStiffness, CaseError> {
     use super::linearise::mesh_stiffness_at_load;
     let mut healthy = cfg.clone();
     healthy.crack.severity = 0.0;
-    let cs = CaseSetup::new(&healthy)?;
+    let cs = CaseSetup::new_in(cache, &healthy)?;
     let f_static = cfg.operating.pinion_torque_n_m / cs.pair.pinion.base_m;
     let samples = cfg.stiffness.samples_per_mesh;
     // the law of `model` (the case set-up above is the config's)
     healthy.simulation.model = model;
-    match model_law(&healthy, &cs, map)? {
+    match model_law(cache, &healthy, &cs)? {
         ModelLaw::Table(law) => Ok(mesh_stiffness_at_load(&cs.pair, &law, f_static, samples)?),
         ModelLaw::Map(law) => Ok(mesh_stiffness_at_load(&cs.pair, &*law, f_static, samples)?),
     }

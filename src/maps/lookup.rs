@@ -13,6 +13,7 @@
 //! the edge compliance); outside the speed axis always an error.
 
 use super::map::{ContactMap, MapError};
+use std::sync::Arc;
 
 /// Quantities stored per node.
 const NQ: usize = 9;
@@ -67,10 +68,12 @@ pub struct MapLookup {
     u: Vec<f64>,
     /// Position axis (m).
     s: Vec<f64>,
-    /// values[(i * np + k) * nl + j][q] at speed node i.
-    values: Vec<[f64; NQ]>,
+    /// values[(i * np + k) * nl + j][q] at speed node i. The tables never change after
+    /// construction and are shared between clones (a study's map laws over one map hold one
+    /// copy, `dynamics::case::CaseCache`).
+    values: Arc<[[f64; NQ]]>,
     /// d value / du at the nodes, same layout.
-    slopes: Vec<[f64; NQ]>,
+    slopes: Arc<[[f64; NQ]]>,
     /// The load-column Hermite cubics in power form of t:
     /// coef[((k * (nl - 1) + j) * NQ + q) * nsc + i] = [c0, c1, c2, c3] with value
     /// c0 + c1 t + c2 t^2 + c3 t^3 on load cell j of position node k at speed node i (the time
@@ -78,7 +81,7 @@ pub struct MapLookup {
     /// adjacent (`nsc` of them: 1 for one speed, else at least four, zeros past the map's last),
     /// so a blend between speed nodes reads 16 consecutive numbers instead of four rows a
     /// speed node's table apart.
-    coef: Vec<[f64; 4]>,
+    coef: Arc<[[f64; 4]]>,
     nsc: usize,
     /// 1 / (u[j + 1] - u[j]) per load cell.
     inv_h: Vec<f64>,
@@ -408,7 +411,7 @@ impl MapLookup {
         let inv_df = f_nodes.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
         let mut out = Self {
             range,
-            coef,
+            coef: coef.into(),
             nsc: ns_alloc,
             inv_h,
             f_nodes,
@@ -418,8 +421,8 @@ impl MapLookup {
             cell_memo: std::cell::Cell::new([(f64::NAN, 0, 0.0); 2]),
             u,
             s: g.positions_m.clone(),
-            values,
-            slopes,
+            values: values.into(),
+            slopes: slopes.into(),
             clamp,
             lubricated,
             speed: SpeedWeights::at_node(axis.nodes_rpm()[0], 0, 0),

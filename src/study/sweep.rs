@@ -3,7 +3,7 @@
 //! reader, shared by `tribogear sweep`, `tribogear plot indicators` and `reproduce`.
 
 use crate::config::{Config, ContactModel};
-use crate::dynamics::case::{simulate, CaseError};
+use crate::dynamics::case::{simulate_in, CaseCache, CaseError};
 use crate::error::{ConfigError, UnknownContactModel};
 use crate::maps::ContactMap;
 use crate::output::Summary;
@@ -160,10 +160,12 @@ pub fn run_cases(
     revolutions: Option<f64>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepRow>, SweepError> {
+    // what the cases share (structures, map laws), built once
+    let cache = CaseCache::new(map);
     cases
         .par_iter()
         .map(|&case| {
-            let row = run_case(cfg, map, case, revolutions);
+            let row = run_case(cfg, &cache, case, revolutions);
             progress();
             row
         })
@@ -172,7 +174,7 @@ pub fn run_cases(
 
 fn run_case(
     cfg: &Config,
-    map: Option<&ContactMap>,
+    cache: &CaseCache,
     case: SweepCase,
     revolutions: Option<f64>,
 ) -> Result<SweepRow, SweepError> {
@@ -187,7 +189,7 @@ fn run_case(
         case: case.case,
         source,
     })?;
-    let sim = simulate(&c, map, |_, _| {}).map_err(|e| SweepError::Case {
+    let sim = simulate_in(cache, &c, None, |_, _| {}).map_err(|e| SweepError::Case {
         case,
         source: Box::new(e),
     })?;
