@@ -103,6 +103,7 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let dt_run_up = std::f64::consts::TAU / rpm_to_rad_s(v1) / (42.0 * 128.0);
     let multi = speeds_copied(&map, &[2000.0, 2400.0, 2900.0, 3500.0]);
+    let table_off = table.clone();
     let tdc = MapLaw::new(
         MapLookup::new(&multi, v0, true, cfg.maps.clamp).unwrap(),
         table,
@@ -131,6 +132,65 @@ fn bench(c: &mut Criterion) {
     );
     g.bench_function("revolution_run_up_5782_steps_tdc_4_speeds", |b| {
         b.iter(|| run_profile(&plant, &mut mesh, &profile, dt_run_up, start, |_, _| {}).unwrap())
+    });
+    // the shipped run-up's rate (configs/profiles/run-up.toml, 600 -> 3000 rpm in 2 s: 1200
+    // rpm/s) over one revolution about the same mean speed, its step from its own top speed
+    let mean = 0.5 * (v0 + v1);
+    let rev_s = 60.0 / mean;
+    let (w0, w1) = (mean - 600.0 * rev_s, mean + 600.0 * rev_s);
+    let slow = Profile::ramp(
+        w0,
+        w1,
+        cfg.operating.pinion_torque_n_m,
+        rev_s,
+        "bench run-up",
+    )
+    .unwrap();
+    let dt_slow = std::f64::consts::TAU / rpm_to_rad_s(w1) / (42.0 * 128.0);
+    mesh.follow(Arc::new(slow.clone()));
+    let start_slow = profile_start(&plant, &slow, k_mean, cfg.gear.backlash_m);
+    let steps = run_profile(&plant, &mut mesh, &slow, dt_slow, start_slow, |_, _| {})
+        .unwrap()
+        .t
+        .len();
+    assert_eq!(
+        steps, 5404,
+        "the slow run-up's step count (named in the benchmark)"
+    );
+    g.bench_function(
+        "revolution_run_up_1200_rpm_per_s_5404_steps_tdc_4_speeds",
+        |b| {
+            b.iter(|| {
+                run_profile(&plant, &mut mesh, &slow, dt_slow, start_slow, |_, _| {}).unwrap()
+            })
+        },
+    );
+    // a constant speed between the nodes of the same map: every step blends the four nodes
+    // with the same weights
+    let off = MapLaw::new(
+        MapLookup::new(&multi, mean, true, cfg.maps.clamp).unwrap(),
+        table_off,
+        None,
+        &LightLoad::from_config(&cfg, &pair),
+    )
+    .unwrap()
+    .with_film(SurrogateFilm::from_config(&cfg));
+    let omega_off = rpm_to_rad_s(mean);
+    let mut mesh = GearMesh::new(
+        pair.clone(),
+        off,
+        omega_off,
+        cfg.gear.backlash_m,
+        cm,
+        Some(0),
+    );
+    let settings_off = RunSettings {
+        omega_pinion_rad_s: omega_off,
+        ..settings
+    };
+    let start = static_start(&plant, k_mean, cfg.gear.backlash_m);
+    g.bench_function("revolution_5376_steps_tdc_off_node_4_speeds", |b| {
+        b.iter(|| run(&plant, &mut mesh, &settings_off, start, |_, _| {}).unwrap())
     });
     g.finish();
 }

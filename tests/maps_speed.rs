@@ -510,12 +510,14 @@ fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
     }
 }
 
-/// Instruction counts of the two revolutions of benches/dynamics.rs (the constant-speed TDC
-/// revolution on the one-speed paper map, 5376 steps, and the run-up 2450 -> 2850 rpm on the
-/// paper map's data copied to four speed nodes, 5782 steps), for callgrind:
-/// `REV_COST_MODE=constant|run-up REV_COST_RUNS=N valgrind --tool=callgrind
-/// target/release/deps/maps_speed-* --ignored --exact revolution_cost_probe`; the cost of a
-/// revolution is the count difference between N and 0 runs over N.
+/// Instruction counts of the revolutions of benches/dynamics.rs, for callgrind:
+/// `REV_COST_MODE=constant|run-up|slow-run-up|off-node REV_COST_RUNS=N valgrind
+/// --tool=callgrind target/release/deps/maps_speed-* --ignored --exact revolution_cost_probe`;
+/// the cost of a revolution is the count difference between N and 0 runs over N. `constant`:
+/// the TDC revolution on the one-speed paper map, 5376 steps; the others on the paper map's
+/// data copied to four speed nodes: `run-up` 2450 -> 2850 rpm in one revolution (5782 steps),
+/// `slow-run-up` the shipped run-up's 1200 rpm/s about 2650 rpm (5404 steps), `off-node` a
+/// constant 2650 rpm (5376 steps).
 #[test]
 #[ignore]
 fn revolution_cost_probe() {
@@ -525,7 +527,8 @@ fn revolution_cost_probe() {
     use tribogear::dynamics::run::{profile_start, run, run_profile, static_start};
     use tribogear::dynamics::GearMesh;
     use tribogear::geometry::rpm_to_rad_s;
-    let run_up = std::env::var("REV_COST_MODE").is_ok_and(|m| m == "run-up");
+    let mode = std::env::var("REV_COST_MODE").unwrap_or_else(|_| "constant".into());
+    let run_up = mode == "run-up" || mode == "slow-run-up";
     let runs: usize = std::env::var("REV_COST_RUNS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -537,9 +540,17 @@ fn revolution_cost_probe() {
     let k_mean = case.k_mean_n_per_m;
     let plant = plant_from_config(&cfg, &pair, k_mean);
     let cm = mesh_damping_n_s_per_m(&cfg, &pair, k_mean);
-    let (v0, v1) = (2450.0, 2850.0);
+    let (mut v0, mut v1) = (2450.0, 2850.0);
+    let mean = 0.5 * (v0 + v1);
+    if mode == "slow-run-up" {
+        (v0, v1) = (mean - 600.0 * 60.0 / mean, mean + 600.0 * 60.0 / mean);
+    }
     let multi = bench_common::speeds_copied(&map, &[2000.0, 2400.0, 2900.0, 3500.0]);
-    let (m, rpm) = if run_up { (&multi, v0) } else { (&map, 2400.0) };
+    let (m, rpm) = match mode.as_str() {
+        "constant" => (&map, 2400.0),
+        "off-node" => (&multi, mean),
+        _ => (&multi, v0),
+    };
     let law = MapLaw::new(
         MapLookup::new(m, rpm, true, cfg.maps.clamp).unwrap(),
         case.table.clone(),
@@ -567,6 +578,7 @@ fn revolution_cost_probe() {
     let dt_run_up = std::f64::consts::TAU / rpm_to_rad_s(v1) / (42.0 * 128.0);
     let mut settings = case.settings;
     (settings.transient_revolutions, settings.revolutions) = (0.0, 1.0);
+    settings.omega_pinion_rad_s = rpm_to_rad_s(rpm);
     if run_up {
         mesh.follow(Arc::new(profile.clone()));
     }
@@ -582,7 +594,7 @@ fn revolution_cost_probe() {
         steps += rec.t.len();
         iterations += rec.newton_iterations;
     }
-    eprintln!("run-up {run_up}: {runs} runs, {steps} steps, {iterations} Newton iterations");
+    eprintln!("{mode}: {runs} runs, {steps} steps, {iterations} Newton iterations");
 }
 
 /// The cases of a study share their structures and map laws through one
