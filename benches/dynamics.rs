@@ -165,9 +165,9 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
-    // a constant speed between the nodes of the same map: every step blends the four nodes
-    // with the same weights
-    let off = MapLaw::new(
+    // a constant speed between the nodes of the same map, frozen as `simulate` freezes a
+    // constant-speed run (the map's blend once; the law still blends its own tables)
+    let mut off = MapLaw::new(
         MapLookup::new(&multi, mean, true, cfg.maps.clamp).unwrap(),
         table_off,
         None,
@@ -175,6 +175,7 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap()
     .with_film(SurrogateFilm::from_config(&cfg));
+    off.lookup.freeze_speed();
     let omega_off = rpm_to_rad_s(mean);
     let mut mesh = GearMesh::new(
         pair.clone(),

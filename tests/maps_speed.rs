@@ -517,7 +517,7 @@ fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
 /// the TDC revolution on the one-speed paper map, 5376 steps; the others on the paper map's
 /// data copied to four speed nodes: `run-up` 2450 -> 2850 rpm in one revolution (5782 steps),
 /// `slow-run-up` the shipped run-up's 1200 rpm/s about 2650 rpm (5404 steps), `off-node` a
-/// constant 2650 rpm (5376 steps).
+/// constant 2650 rpm with the lookup frozen as `simulate` runs it (5376 steps).
 #[test]
 #[ignore]
 fn revolution_cost_probe() {
@@ -551,7 +551,7 @@ fn revolution_cost_probe() {
         "off-node" => (&multi, mean),
         _ => (&multi, v0),
     };
-    let law = MapLaw::new(
+    let mut law = MapLaw::new(
         MapLookup::new(m, rpm, true, cfg.maps.clamp).unwrap(),
         case.table.clone(),
         None,
@@ -559,6 +559,10 @@ fn revolution_cost_probe() {
     )
     .unwrap()
     .with_film(SurrogateFilm::from_config(&cfg));
+    if mode == "off-node" {
+        // as `simulate` runs a constant speed
+        law.lookup.freeze_speed();
+    }
     let mut mesh = GearMesh::new(
         pair.clone(),
         law,
@@ -664,4 +668,46 @@ fn cases_sharing_a_cache_equal_fresh_simulations_bit_for_bit() {
     }
     // laws: TDC (lubricated) and DDC/traditional (dry) at cracks 0 and 0.7
     assert_eq!(cache.laws_built(), 4);
+}
+
+/// `MapLookup::freeze_speed` (a constant-speed run's blend of the speed nodes done once,
+/// src/maps/lookup.rs) answers every `some` query as the blending lookup does, bit for bit,
+/// over loads below, inside and above the map and the whole path, at off-node speeds in the
+/// end and inner cells; after a speed change it blends again (the frozen table is of the old
+/// speed) and still answers as a fresh lookup. Mutation: the frozen table read at the wrong
+/// position column (o0 for o1) makes this test fail.
+#[test]
+fn a_frozen_lookup_answers_as_the_blending_one_bit_for_bit() {
+    use tribogear::maps::lookup::{DYNAMIC_COMPLIANCE, H0, H_C, MU, SQUEEZE};
+    let cfg = tiny(&SPEEDS);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let qs = [H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE];
+    let bits = |a: [(f64, f64); 5]| a.map(|(v, d)| (v.to_bits(), d.to_bits()));
+    for rpm in [520.0, 1400.0, 2650.0, 5900.0] {
+        let blending = MapLookup::new(&map, rpm, true, true).unwrap();
+        let mut frozen = blending.clone();
+        frozen.freeze_speed();
+        let (f_min, f_max) = blending.load_range_n();
+        let (s_min, s_max) = blending.position_range_m();
+        let mut asked = 0;
+        for i in 0..=40 {
+            let f = (0.8 * f_min) * ((1.25 * f_max) / (0.8 * f_min)).powf(i as f64 / 40.0);
+            for k in 0..=30 {
+                let s = s_min + (s_max - s_min) * k as f64 / 30.0;
+                assert_eq!(
+                    bits(frozen.some(f, s, qs)),
+                    bits(blending.some(f, s, qs)),
+                    "{rpm} rpm, F {f:e} N, s {s:e} m"
+                );
+                asked += 1;
+            }
+        }
+        assert_eq!(asked, 41 * 31);
+        // moved on: blends again, as a fresh lookup at the new speed
+        let moved = (rpm * 1.07).min(5990.0);
+        frozen.set_speed_rpm(moved).unwrap();
+        let fresh = MapLookup::new(&map, moved, true, true).unwrap();
+        let (f, s) = (0.5 * (f_min + f_max), 0.5 * (s_min + s_max));
+        assert_eq!(bits(frozen.some(f, s, qs)), bits(fresh.some(f, s, qs)));
+    }
 }

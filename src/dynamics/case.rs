@@ -468,7 +468,13 @@ pub fn simulate_in(
     // (tdc, ddc); each runs the same monomorphised time loop
     let (record, wall_s) = match model_law(cache, cfg, &cs)? {
         ModelLaw::Table(law) => integrate(cfg, &cs, profile, law, progress)?,
-        ModelLaw::Map(law) => integrate(cfg, &cs, profile, *law, progress)?,
+        ModelLaw::Map(mut law) => {
+            if profile.is_none() {
+                // the whole run at one speed: the map's speed blend once, not at every step
+                law.lookup.freeze_speed();
+            }
+            integrate(cfg, &cs, profile, *law, progress)?
+        }
     };
     let k_model_mean_n_per_m = static_mesh_stiffness_in(cache, cfg, model)?.mean_n_per_m;
     Ok(Simulation {

@@ -105,6 +105,10 @@ pub struct MapLookup {
     speed: SpeedWeights,
     /// Stride of one speed node in `values`.
     vstride: usize,
+    /// The cubics of [`Self::some`] blended once at one off-node speed (its bits, and the
+    /// table laid out as `coef` of a one-speed map), for runs at a constant speed between
+    /// nodes ([`Self::freeze_speed`]): the same numbers as blending at every call.
+    frozen: Option<(u64, Arc<[[f64; 4]]>)>,
 }
 
 /// Where a speed lies on a map's speed axis and how the nodes are weighted there.
@@ -428,6 +432,7 @@ impl MapLookup {
             speed: SpeedWeights::at_node(axis.nodes_rpm()[0], 0, 0),
             axis,
             vstride: np * nl,
+            frozen: None,
         };
         out.set_speed_rpm(speed_rpm)?;
         Ok(out)
@@ -714,6 +719,39 @@ impl MapLookup {
         j
     }
 
+    /// Blend the cubics of [`Self::some`] once at the current speed, for a run that stays at
+    /// it: [`Self::some`] then reads one set per cell, as at a speed node, instead of blending
+    /// four at every call (the blend is the same sum in the same order, so the answers are the
+    /// same bits). Nothing to do at a node speed or on a one-speed map; a later speed change
+    /// goes back to blending. Costs one blend of the table's time-loop quantities (callgrind:
+    /// about a tenth of a revolution's instructions on an 89 x 121 map).
+    pub fn freeze_speed(&mut self) {
+        if self.speed.node.is_some() || self.nsc == 1 {
+            self.frozen = None;
+            return;
+        }
+        let cells = self.coef.len() / self.nsc;
+        let sp = &self.speed;
+        let mut table = vec![[0.0; 4]; cells];
+        // only the quantities `some` is asked for in the time loop (the others stay zero)
+        for base in (0..cells).step_by(NQ) {
+            for q in [H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE] {
+                let c = base + q;
+                // the sum of `blended`, term for term
+                let a: &[[f64; 4]; 4] = self.coef[c * self.nsc + sp.first..][..4]
+                    .try_into()
+                    .expect("four nodes");
+                let b = &mut table[c];
+                for m in 0..4 {
+                    for r in 0..4 {
+                        b[r] += sp.w[m] * a[m][r];
+                    }
+                }
+            }
+        }
+        self.frozen = Some((self.speed.rpm.to_bits(), table.into()));
+    }
+
     /// The speed-blended cubics of quantity `q` on load cell `j` of the position columns `k`
     /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node): over four
     /// nodes (the tables are padded), sum_m w_m c_m in the order m = 0..3. Not remembered: a
@@ -774,8 +812,12 @@ impl MapLookup {
         };
         // the node test outside the loop over the quantities, so that the node path (every
         // constant-speed run) stays the short loop it was before the speed axis
-        match self.speed.node {
-            Some(i) => {
+        let frozen = match &self.frozen {
+            Some((bits, table)) if *bits == self.speed.rpm.to_bits() => Some(table),
+            _ => None,
+        };
+        match (self.speed.node, frozen) {
+            (Some(i), _) => {
                 let nsc = self.nsc;
                 for (o, &q) in out.iter_mut().zip(qs.iter()) {
                     *o = finish(
@@ -785,7 +827,12 @@ impl MapLookup {
                     );
                 }
             }
-            None => {
+            (None, Some(table)) => {
+                for (o, &q) in out.iter_mut().zip(qs.iter()) {
+                    *o = finish(q, horner(&table[o0 + q]), horner(&table[o1 + q]));
+                }
+            }
+            (None, None) => {
                 for (o, &q) in out.iter_mut().zip(qs.iter()) {
                     let [c0, c1] = self.blended(o0 + q, o1 + q);
                     *o = finish(q, horner(&c0), horner(&c1));
