@@ -9,7 +9,7 @@ use super::{load_config, ConfigArg};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use tribogear::config::ContactModel;
-use tribogear::dynamics::case::simulate;
+use tribogear::dynamics::case::{simulate_in, CaseCache};
 use tribogear::dynamics::coupled::{check, CheckSettings};
 use tribogear::output::{write_check_h5, write_simulation_h5};
 use tribogear::plot::{self, figures, SimRecord};
@@ -101,9 +101,11 @@ pub fn run(a: Args) -> Result<()> {
     eprintln!("reproduce: time series of the three models at crack {worst}");
     let mut runs = Vec::new();
     let mut records = Vec::new();
+    // the runs share their structures and map laws
+    let cache = CaseCache::new(Some(&map));
     for m in report::MODELS {
         let c = report::run_config(&cfg, m, worst);
-        let sim = simulate(&c, Some(&map), |_, _| {})?;
+        let sim = simulate_in(&cache, &c, None, |_, _| {})?;
         let file = out
             .join("data")
             .join(format!("run_{}_{worst}.h5", m.name()));
@@ -202,7 +204,7 @@ pub fn run(a: Args) -> Result<()> {
         let cc = report::run_config(&cfg, ContactModel::Tdc, c);
         let file = out.join("data").join(format!("run_tdc_{c}.h5"));
         if !file.exists() {
-            let sim = simulate(&cc, Some(&map), |_, _| {})?;
+            let sim = simulate_in(&cache, &cc, None, |_, _| {})?;
             write_simulation_h5(&file, &cc, &sim, &hash)?;
         }
         film_runs.push(SimRecord::read(&file, "")?);
