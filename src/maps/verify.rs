@@ -345,7 +345,8 @@ pub fn verify_map(
     }
     // the samples above a bound, solved again on the refined grid
     let mut fine_cfg = cfg.clone();
-    fine_cfg.ehl.nodes = 2 * cfg.ehl.nodes - 1;
+    // (capped at the largest grid a configuration may ask for, 2^16 nodes)
+    fine_cfg.ehl.nodes = (2 * cfg.ehl.nodes - 1).min(1 << 16);
     let fine_solver = PointSolver::new(&fine_cfg, &pair);
     let fine_pts: Vec<(f64, f64, f64)> = refine.iter().map(|&i| pts[i]).collect();
     let fine = solve_all(&fine_solver, &fine_pts);
