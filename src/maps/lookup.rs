@@ -829,6 +829,8 @@ impl MapLookup {
             }
             (None, Some(table)) => {
                 for (o, &q) in out.iter_mut().zip(qs.iter()) {
+                    // `freeze_speed` blends these only
+                    debug_assert!(matches!(q, H0 | H_C | MU | SQUEEZE | DYNAMIC_COMPLIANCE));
                     *o = finish(q, horner(&table[o0 + q]), horner(&table[o1 + q]));
                 }
             }
