@@ -200,6 +200,7 @@ fn verify_reports_the_error_beyond_the_reference_resolution() {
     .unwrap();
     assert_eq!(r.solver_nodes, 257);
     assert_eq!(r.refined_solver_nodes, 513);
+    assert_eq!(r.refined_failed, 0);
     assert_eq!(
         calls.into_inner(),
         r.samples + r.refined_samples,

@@ -662,6 +662,12 @@ fn verify(a: VerifyArgs) -> Result<()> {
             }
         };
         print(&report.quantities);
+        if report.refined_failed > 0 {
+            println!(
+                "  {} of {} refined solves failed: those samples keep their whole error",
+                report.refined_failed, report.refined_samples
+            );
+        }
         if !report.off_node_speeds_rpm.is_empty() {
             println!(
                 "  of which at the off-node speeds {:?} rpm ({} samples):",

@@ -116,6 +116,8 @@ pub struct VerifyReport {
     pub refined_solver_nodes: usize,
     /// Samples solved again on the refined grid (above a bound in some quantity).
     pub refined_samples: usize,
+    /// Refined solves that failed (their samples keep their whole error).
+    pub refined_failed: usize,
     pub quantities: BTreeMap<String, ErrStat>,
     /// Speeds between the map's speed nodes that were sampled (rpm): the middle of each speed
     /// cell in ln speed.
@@ -350,16 +352,17 @@ pub fn verify_map(
     let fine_solver = PointSolver::new(&fine_cfg, &pair);
     let fine_pts: Vec<(f64, f64, f64)> = refine.iter().map(|&i| pts[i]).collect();
     let fine = solve_all(&fine_solver, &fine_pts);
+    // a refined solve that fails leaves its sample's error whole (no resolution is taken
+    // off), counted in `refined_failed`
     let mut refined: BTreeMap<usize, LubricatedPoint> = BTreeMap::new();
+    let mut refined_failed = 0;
     for (&i, r) in refine.iter().zip(fine) {
-        let (rpm, f, s) = pts[i];
-        let l = r.lubricated.map_err(|message| VerifyError::Solver {
-            rpm,
-            force_n: f,
-            s_m: s,
-            message: format!("refined grid ({} nodes): {message}", fine_cfg.ehl.nodes),
-        })?;
-        refined.insert(i, l);
+        match r.lubricated {
+            Ok(l) => {
+                refined.insert(i, l);
+            }
+            Err(_) => refined_failed += 1,
+        }
     }
     let mut q = BTreeMap::<String, ErrStat>::new();
     let mut q_off = BTreeMap::<String, ErrStat>::new();
@@ -408,6 +411,7 @@ pub fn verify_map(
         solver_nodes: cfg.ehl.nodes,
         refined_solver_nodes: fine_cfg.ehl.nodes,
         refined_samples: refine.len(),
+        refined_failed,
         quantities: q,
         off_node_speeds_rpm: off_node_speeds,
         off_node_samples: off_samples,
