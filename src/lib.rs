@@ -25,6 +25,7 @@ pub mod maps;
 pub mod output;
 pub mod plot;
 pub mod provenance;
+pub mod reproduce;
 pub mod stiffness;
 pub mod study;
 

@@ -6,7 +6,6 @@
 //! 0, 0.35 and 0.7 (the paper's 0-70 %): see [`FINDINGS`] for each one's test.
 
 pub mod report;
-pub mod reproduce;
 pub mod sweep;
 
 use crate::analysis::spectrum::{amplitude_spectrum, Spectrum};

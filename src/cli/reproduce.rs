@@ -8,7 +8,7 @@ use super::{load_config, ConfigArg};
 use anyhow::{bail, Result};
 use indicatif::ProgressBar;
 use std::path::PathBuf;
-use tribogear::study::reproduce::{reproduce, Progress};
+use tribogear::reproduce::{reproduce, Progress};
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]

@@ -2,11 +2,9 @@
 //! models over the crack severities, the check mode on the most severe case, figures 4b-9,
 //! the data behind them and a markdown report that sets each finding of the paper next to
 //! what this program gets. Pure study logic: the CLI loads the configuration and the map,
-//! shows the progress this reports and prints the report's path.
+//! shows the progress this reports and prints the report's path. A layer above `study` and
+//! `plot` (it runs the one and draws with the other; `plot` draws `study`'s tables).
 
-use super::report::{self, CheckSummary, ModelRun, StudySummary, PAPER_CLUSTER_BAND_HZ};
-use super::sweep::{self, run_cases, SweepError};
-use super::{cluster, revolution_spectrum};
 use crate::config::{Config, ContactModel};
 use crate::dynamics::case::{simulate_in, CaseCache, CaseError};
 use crate::dynamics::coupled::{check, CheckError, CheckSettings};
@@ -16,6 +14,9 @@ use crate::output::{write_check_h5, write_simulation_h5};
 use crate::plot::{self, figures, PlotError, SimRecord};
 use crate::provenance::CsvHeader;
 use crate::stiffness::mesh::MeshStiffness;
+use crate::study::report::{self, CheckSummary, ModelRun, StudySummary, PAPER_CLUSTER_BAND_HZ};
+use crate::study::sweep::{self, run_cases, SweepError};
+use crate::study::{cluster, revolution_spectrum};
 use std::path::{Path, PathBuf};
 
 /// What can stop the study.
