@@ -731,22 +731,11 @@ impl MapLookup {
             return;
         }
         let cells = self.coef.len() / self.nsc;
-        let sp = &self.speed;
         let mut table = vec![[0.0; 4]; cells];
         // only the quantities `some` is asked for in the time loop (the others stay zero)
         for base in (0..cells).step_by(NQ) {
             for q in [H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE] {
-                let c = base + q;
-                // the sum of `blended`, term for term
-                let a: &[[f64; 4]; 4] = self.coef[c * self.nsc + sp.first..][..4]
-                    .try_into()
-                    .expect("four nodes");
-                let b = &mut table[c];
-                for m in 0..4 {
-                    for r in 0..4 {
-                        b[r] += sp.w[m] * a[m][r];
-                    }
-                }
+                table[base + q] = self.blended_one(base + q);
             }
         }
         self.frozen = Some((self.speed.rpm.to_bits(), table.into()));
@@ -761,18 +750,24 @@ impl MapLookup {
     /// the probes of tests/maps_speed.rs.
     #[inline]
     fn blended(&self, c0: usize, c1: usize) -> [[f64; 4]; 2] {
+        [self.blended_one(c0), self.blended_one(c1)]
+    }
+
+    /// The speed-blended cubic of coefficient set `c` (an index into `coef` without the speed
+    /// node): sum_m w_m c_m over four nodes in the order m = 0..3, the one sum `some` and
+    /// `freeze_speed` both use.
+    #[inline(always)]
+    fn blended_one(&self, c: usize) -> [f64; 4] {
         let sp = &self.speed;
-        let (b0, b1) = (c0 * self.nsc + sp.first, c1 * self.nsc + sp.first);
-        let a0: &[[f64; 4]; 4] = self.coef[b0..b0 + 4].try_into().expect("four nodes");
-        let a1: &[[f64; 4]; 4] = self.coef[b1..b1 + 4].try_into().expect("four nodes");
-        let mut c = [[0.0; 4]; 2];
+        let b = c * self.nsc + sp.first;
+        let a: &[[f64; 4]; 4] = self.coef[b..b + 4].try_into().expect("four nodes");
+        let mut v = [0.0; 4];
         for m in 0..4 {
             for r in 0..4 {
-                c[0][r] += sp.w[m] * a0[m][r];
-                c[1][r] += sp.w[m] * a1[m][r];
+                v[r] += sp.w[m] * a[m][r];
             }
         }
-        c
+        v
     }
 
     /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at
