@@ -3,11 +3,35 @@
 use super::problem::{Problem, H_FLOOR};
 use super::rheology::eyring_lower_surface_stress;
 
+/// Fraction of the cell `[x_{icav-1}, x_icav]` that lies before the film rupture, in (0, 1]:
+/// the rupture point is where the pressure reaches zero with zero slope (the Reynolds
+/// condition), so p ~ (x_r - x)^2 just upstream of it and sqrt(p) is linear in x there;
+/// sqrt(p) through the two nodes before `icav` extrapolated to zero gives x_r between the grid
+/// nodes. Integrating only to the node `icav` instead made the friction step by about
+/// dx tau / 2 whenever the rupture crossed a node (2.4-3.0e-5 in mu at 650-1200 N near the
+/// start of the paper pair's path, 1-3 % of |mu| there), a dependence on the grid that no
+/// map refinement removed. 1 (the node itself) where there is no rupture inside the domain or
+/// too few nodes between the pressure peak `ipk` and it.
+pub(super) fn rupture_fraction(p_pa: &[f64], ipk: usize, icav: usize) -> f64 {
+    if icav < ipk + 3 || p_pa[icav] > 0.0 || p_pa[icav - 1] <= 0.0 {
+        return 1.0;
+    }
+    let (a, b) = (p_pa[icav - 2].max(0.0).sqrt(), p_pa[icav - 1].sqrt());
+    if a > b {
+        (b / (a - b)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
+}
+
 /// Friction force per unit width (N/m) on the pinion surface (z = 0) along +x: the shear
 /// stress of eq. 17 at z = 0 integrated by the trapezoidal rule over the full film, from the
-/// inlet to the cavitation node `icav` (eq. 18 divides its total by the load). Newtonian
-/// `eta u_s/h - (h/2) dp/dx`; Ree-Eyring the exact `tau0 (asinh(S B(t)) - t)`
-/// ([`super::rheology`]). `p_pa`, `h_m` on nodes spaced `dxm` (m); `hs` the film scale (m).
+/// inlet to the film rupture, the fraction `rupture` ([`rupture_fraction`]) of the cell
+/// before the cavitation node `icav` (the shear there interpolated linearly); eq. 18 divides
+/// the total by the load. Newtonian `eta u_s/h - (h/2) dp/dx`; Ree-Eyring the exact
+/// `tau0 (asinh(S B(t)) - t)` ([`super::rheology`]). `p_pa`, `h_m` on nodes spaced `dxm` (m);
+/// `hs` the film scale (m).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn friction_per_width(
     pr: &Problem,
     u_slide_m_s: f64,
@@ -16,11 +40,11 @@ pub(super) fn friction_per_width(
     dxm: f64,
     hs: f64,
     icav: usize,
+    rupture: f64,
 ) -> f64 {
     let n = p_pa.len();
     let us = u_slide_m_s;
-    let mut ff = 0.0;
-    for i in 0..=icav {
+    let tau = |i: usize| {
         let eta = pr.lub.viscosity_pa_s(p_pa[i]);
         let hh = h_m[i].max(H_FLOOR * hs);
         let dpdx = if i == 0 {
@@ -30,15 +54,28 @@ pub(super) fn friction_per_width(
         } else {
             (p_pa[i + 1] - p_pa[i - 1]) / (2.0 * dxm)
         };
-        let tau = if pr.eyring {
+        if pr.eyring {
             let sv = eta * us / (pr.tau0 * hh);
             let tv = 0.5 * hh * dpdx / pr.tau0;
             pr.tau0 * eyring_lower_surface_stress(sv, tv)
         } else {
             eta * us / hh - 0.5 * hh * dpdx
-        };
-        let wgt = if i == 0 || i == icav { 0.5 } else { 1.0 };
-        ff += wgt * tau * dxm;
+        }
+    };
+    if icav == 0 {
+        return 0.0;
     }
-    ff
+    // the trapezoidal rule over the nodes up to icav - 1, then the part of the last cell
+    // before the rupture
+    let last = icav - 1;
+    let mut ff = 0.0;
+    let mut t_last = 0.0;
+    for i in 0..=last {
+        let t = tau(i);
+        let wgt = if i == 0 || i == last { 0.5 } else { 1.0 };
+        ff += wgt * t * dxm;
+        t_last = t;
+    }
+    let (t0, t1) = (t_last, tau(icav));
+    ff + dxm * rupture * (t0 + 0.5 * rupture * (t1 - t0))
 }

@@ -3,7 +3,7 @@
 //! continuation.
 
 use super::error::EhlError;
-use super::friction::friction_per_width;
+use super::friction::{friction_per_width, rupture_fraction};
 use super::grid::argmax;
 use super::input::ContactInput;
 use super::problem::Problem;
@@ -78,8 +78,10 @@ impl EhlWorkspace {
         let p_max_pa = p_pa[ipk];
         let icav = cavitation_index(&p_pa, ipk);
         let dxm = self.grid.dx * sc.b;
+        let rupture = rupture_fraction(&p_pa, ipk, icav);
         let friction_force_n =
-            friction_per_width(pr, c.u_slide_m_s(), &p_pa, &h_m, dxm, hs, icav) * c.face_width_m;
+            friction_per_width(pr, c.u_slide_m_s(), &p_pa, &h_m, dxm, hs, icav, rupture)
+                * c.face_width_m;
         let mu = friction_force_n.abs() / c.force_n;
         let (compliance, csq) = if sens {
             self.sensitivities(c, pr)?
@@ -108,7 +110,11 @@ impl EhlWorkspace {
             h_min_m,
             h_c_upper_m,
             p_max_pa,
-            x_cav_m: self.grid.x[icav] * sc.b,
+            x_cav_m: if icav > 0 {
+                (self.grid.x[icav - 1] + rupture * self.grid.dx) * sc.b
+            } else {
+                self.grid.x[0] * sc.b
+            },
             friction_force_n,
             mu,
             compliance_m_per_n: compliance,

@@ -88,7 +88,10 @@ fn field_long_name(name: &str) -> &'static str {
 /// within the solver tolerance; steady solves bit-identical). 6: the Hertz start spreads its
 /// load over at least two node spacings (coarse grids of light loads; steady results of about
 /// half the paper map's points move within the solver tolerance, h0 by < 3e-6 relative).
-pub const EHL_SOLVER_REVISION: i64 = 6;
+/// 7: the friction integral ends at the film rupture point between grid nodes (the Reynolds
+/// condition, `ehl::friction::rupture_fraction`) instead of at the first cavitated node: mu
+/// no longer steps by ~dx tau / 2 when the rupture crosses a node (up to 3e-5 at light load).
+pub const EHL_SOLVER_REVISION: i64 = 7;
 
 /// The physics-relevant part of a configuration as TOML: everything a map depends on
 /// (gear, material, lubricant, EHL settings, map axes, the crack's shape), without what it
