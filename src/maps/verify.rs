@@ -6,9 +6,8 @@
 //! lookup misses a bound, the sample is solved again on the refined grid (2 N - 1 nodes) and
 //! the report also gives the error in excess of the reference's own discretisation error,
 //! |lookup - solve_N| - |solve_2N-1 - solve_N| (the part of the difference an interpolation of
-//! N-node solves can be asked to remove). Measured on the envelope map: at the light-load
-//! path-start corner where mu misses 0.5 %, the interpolation errs by ~9e-6 in mu and the
-//! N-node solve differs from the 4N-node one by ~5e-6 (docs/maps.md).
+//! N-node solves can be asked to remove). The envelope map's numbers, and why mu misses its
+//! bound there, are in README.md (operating envelope).
 
 use super::build::{solve_point, LubricatedPoint, PointSolver};
 use super::grid::MapGrid;
