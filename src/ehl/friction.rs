@@ -72,7 +72,12 @@ pub(super) fn friction_per_width(
     let mut t_last = 0.0;
     for i in 0..=last {
         let t = tau(i);
-        let wgt = if i == 0 || i == last { 0.5 } else { 1.0 };
+        // end weights 1/2 (none over the empty interval of a single node)
+        let wgt = match (i == 0, i == last) {
+            (true, true) => 0.0,
+            (false, false) => 1.0,
+            _ => 0.5,
+        };
         ff += wgt * t * dxm;
         t_last = t;
     }
