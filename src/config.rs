@@ -531,6 +531,72 @@ impl Config {
         let mut c = Check {
             errors: &mut errors,
         };
+        self.check_gear(&mut c);
+        self.check_material(&mut c);
+        self.check_dynamics(&mut c);
+        self.check_operating(&mut c);
+        let max_severity = self.check_crack(&mut c);
+        self.check_lubricant(&mut c);
+        self.check_ehl(&mut c);
+        self.check_maps(&mut c, max_severity);
+        self.check_stiffness(&mut c);
+        self.check_simulation(&mut c);
+        let mp = &self.maps;
+        if mp.load_min_n >= mp.load_max_n {
+            errors.push(ConfigError::Inconsistent {
+                message: format!(
+                    "maps.load_min_n = {} N must be smaller than maps.load_max_n = {} N",
+                    mp.load_min_n, mp.load_max_n
+                ),
+            });
+        }
+        if mp.crack_severities.first().is_some_and(|&c| c != 0.0) {
+            errors.push(ConfigError::Inconsistent {
+                message: format!(
+                    "maps.crack_severities must start at 0 (the healthy tooth), found {:?}",
+                    mp.crack_severities
+                ),
+            });
+        }
+
+        if errors.is_empty() && self.gear.bore_radius_pinion_m >= self.root_radius_pinion_m() {
+            errors.push(ConfigError::Inconsistent {
+                message: format!(
+                    "gear.bore_radius_pinion_m = {} m must be smaller than the pinion root radius {} m",
+                    self.gear.bore_radius_pinion_m,
+                    self.root_radius_pinion_m()
+                ),
+            });
+        }
+        if errors.is_empty() && self.gear.bore_radius_gear_m >= self.root_radius_gear_m() {
+            errors.push(ConfigError::Inconsistent {
+                message: format!(
+                    "gear.bore_radius_gear_m = {} m must be smaller than the gear root radius {} m",
+                    self.gear.bore_radius_gear_m,
+                    self.root_radius_gear_m()
+                ),
+            });
+        }
+        match errors.len() {
+            0 => Ok(()),
+            1 => Err(errors.remove(0)),
+            _ => {
+                let first = errors.remove(0);
+                let rest: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+                Err(match first {
+                    ConfigError::OutOfRange { key, value, range } => ConfigError::OutOfRange {
+                        key,
+                        value,
+                        range: format!("{range}; also: {}", rest.join("; ")),
+                    },
+                    other => other,
+                })
+            }
+        }
+    }
+
+    /// Gear geometry (`[gear]`).
+    fn check_gear(&self, c: &mut Check) {
         let g = &self.gear;
         c.int("gear.teeth_pinion", g.teeth_pinion as usize, 12, 400);
         c.int("gear.teeth_gear", g.teeth_gear as usize, 12, 1000);
@@ -557,6 +623,10 @@ impl Config {
             "(0, 1]",
             "m",
         );
+    }
+
+    /// Elastic constants (`[material]`).
+    fn check_material(&self, c: &mut Check) {
         let m = &self.material;
         c.real(
             "material.youngs_pinion_pa",
@@ -572,6 +642,10 @@ impl Config {
         );
         c.real("material.poisson_pinion", m.poisson_pinion, "[0, 0.5)", "");
         c.real("material.poisson_gear", m.poisson_gear, "[0, 0.5)", "");
+    }
+
+    /// Masses, inertias, bearings, damping, friction and the contact onset (`[dynamics]`).
+    fn check_dynamics(&self, c: &mut Check) {
         let d = &self.dynamics;
         c.real(
             "dynamics.mass_pinion_kg",
@@ -634,6 +708,10 @@ impl Config {
             "(0, 1e5]",
             "N",
         );
+    }
+
+    /// Speed and torque (`[operating]`).
+    fn check_operating(&self, c: &mut Check) {
         let o = &self.operating;
         // zero torque leaves no mesh force
         c.real(
@@ -648,6 +726,10 @@ impl Config {
             "(0, 1e5]",
             "rpm",
         );
+    }
+
+    /// The crack (`[crack]`); returns the largest severity its reference allows.
+    fn check_crack(&self, c: &mut Check) -> f64 {
         let k = &self.crack;
         c.real("crack.angle_deg", k.angle_deg, "(0, 90)", "deg");
         // through_thickness: 1.0 would cut the tooth off; centre_line: 2.0 (the same crack)
@@ -661,6 +743,11 @@ impl Config {
             &format!("[0, {max_severity})"),
             "",
         );
+        max_severity
+    }
+
+    /// The oil (`[lubricant]`).
+    fn check_lubricant(&self, c: &mut Check) {
         let l = &self.lubricant;
         c.real(
             "lubricant.viscosity_pa_s",
@@ -692,6 +779,10 @@ impl Config {
             "[1e3, 1e12]",
             "Pa",
         );
+    }
+
+    /// The EHL solver (`[ehl]`).
+    fn check_ehl(&self, c: &mut Check) {
         let e = &self.ehl;
         c.int("ehl.nodes", e.nodes, 16, 1 << 16);
         c.real(
@@ -715,6 +806,10 @@ impl Config {
         c.real("ehl.tol_pressure", e.tol_pressure, "[1e-14, 1e-2]", "");
         c.real("ehl.tol_load", e.tol_load, "[1e-14, 1e-2]", "");
         c.int("ehl.max_iterations", e.max_iterations, 1, 1_000_000);
+    }
+
+    /// The contact maps' axes (`[maps]`), crack severities below `max_severity`.
+    fn check_maps(&self, c: &mut Check, max_severity: f64) {
         let mp = &self.maps;
         c.real("maps.load_min_n", mp.load_min_n, "(0, 1e8]", "N");
         c.real("maps.load_max_n", mp.load_max_n, "(0, 1e8]", "N");
@@ -741,12 +836,20 @@ impl Config {
             "[10, 1e6]",
             "Hz",
         );
+    }
+
+    /// Mesh-stiffness sampling (`[stiffness]`).
+    fn check_stiffness(&self, c: &mut Check) {
         c.int(
             "stiffness.samples_per_mesh",
             self.stiffness.samples_per_mesh,
             4,
             1_000_000,
         );
+    }
+
+    /// The time loop (`[simulation]`).
+    fn check_simulation(&self, c: &mut Check) {
         let sim = &self.simulation;
         c.int(
             "simulation.steps_per_mesh",
@@ -766,57 +869,6 @@ impl Config {
             "(0, 1e6]",
             "revolutions",
         );
-        if mp.load_min_n >= mp.load_max_n {
-            errors.push(ConfigError::Inconsistent {
-                message: format!(
-                    "maps.load_min_n = {} N must be smaller than maps.load_max_n = {} N",
-                    mp.load_min_n, mp.load_max_n
-                ),
-            });
-        }
-        if mp.crack_severities.first().is_some_and(|&c| c != 0.0) {
-            errors.push(ConfigError::Inconsistent {
-                message: format!(
-                    "maps.crack_severities must start at 0 (the healthy tooth), found {:?}",
-                    mp.crack_severities
-                ),
-            });
-        }
-
-        if errors.is_empty() && self.gear.bore_radius_pinion_m >= self.root_radius_pinion_m() {
-            errors.push(ConfigError::Inconsistent {
-                message: format!(
-                    "gear.bore_radius_pinion_m = {} m must be smaller than the pinion root radius {} m",
-                    self.gear.bore_radius_pinion_m,
-                    self.root_radius_pinion_m()
-                ),
-            });
-        }
-        if errors.is_empty() && self.gear.bore_radius_gear_m >= self.root_radius_gear_m() {
-            errors.push(ConfigError::Inconsistent {
-                message: format!(
-                    "gear.bore_radius_gear_m = {} m must be smaller than the gear root radius {} m",
-                    self.gear.bore_radius_gear_m,
-                    self.root_radius_gear_m()
-                ),
-            });
-        }
-        match errors.len() {
-            0 => Ok(()),
-            1 => Err(errors.remove(0)),
-            _ => {
-                let first = errors.remove(0);
-                let rest: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
-                Err(match first {
-                    ConfigError::OutOfRange { key, value, range } => ConfigError::OutOfRange {
-                        key,
-                        value,
-                        range: format!("{range}; also: {}", rest.join("; ")),
-                    },
-                    other => other,
-                })
-            }
-        }
     }
 
     fn root_radius_pinion_m(&self) -> f64 {
