@@ -3,7 +3,7 @@
 //! continuation.
 
 use super::error::EhlError;
-use super::friction::{friction_per_width, rupture_fraction};
+use super::friction::{friction_per_width, FilmEnd};
 use super::grid::argmax;
 use super::input::ContactInput;
 use super::problem::Problem;
@@ -36,19 +36,6 @@ fn upper_central_film(x_m: &[f64], h_m: &[f64], b_m: f64, h_c_m: f64) -> f64 {
         .fold(h_c_m, f64::max)
 }
 
-/// Cavitation (film rupture) node: the first node downstream of the pressure peak `ipk` with
-/// `p = 0` (the last node if none).
-fn cavitation_index(p_pa: &[f64], ipk: usize) -> usize {
-    let mut icav = p_pa.len() - 1;
-    for (i, &pv) in p_pa.iter().enumerate().skip(ipk + 1) {
-        if pv <= 0.0 {
-            icav = i;
-            break;
-        }
-    }
-    icav
-}
-
 impl EhlWorkspace {
     /// Build the dimensional solution (+ sensitivities if `sens`) from the converged state.
     pub(super) fn finish(
@@ -76,12 +63,10 @@ impl EhlWorkspace {
         let h_c_upper_m = upper_central_film(&x_m, &h_m, b_act, h_c_m);
         let ipk = argmax(&p_pa);
         let p_max_pa = p_pa[ipk];
-        let icav = cavitation_index(&p_pa, ipk);
+        let end = FilmEnd::locate(&p_pa, ipk);
         let dxm = self.grid.dx * sc.b;
-        let rupture = rupture_fraction(&p_pa, ipk, icav);
         let friction_force_n =
-            friction_per_width(pr, c.u_slide_m_s(), &p_pa, &h_m, dxm, hs, icav, rupture)
-                * c.face_width_m;
+            friction_per_width(pr, c.u_slide_m_s(), &p_pa, &h_m, dxm, hs, end) * c.face_width_m;
         let mu = friction_force_n.abs() / c.force_n;
         let (compliance, csq) = if sens {
             self.sensitivities(c, pr)?
@@ -110,11 +95,7 @@ impl EhlWorkspace {
             h_min_m,
             h_c_upper_m,
             p_max_pa,
-            x_cav_m: if icav > 0 {
-                (self.grid.x[icav - 1] + rupture * self.grid.dx) * sc.b
-            } else {
-                self.grid.x[0] * sc.b
-            },
+            x_cav_m: end.x(&self.grid.x, self.grid.dx) * sc.b,
             friction_force_n,
             mu,
             compliance_m_per_n: compliance,

@@ -25,7 +25,7 @@ pub struct EhlSolution {
     pub p_max_pa: f64,
     /// Position of the cavitation (film rupture) point (m): downstream of the pressure peak
     /// where `p` reaches zero with zero slope (the Reynolds condition), between grid nodes
-    /// (`friction::rupture_fraction`).
+    /// (`friction::FilmEnd`).
     pub x_cav_m: f64,
     /// Friction force on the pinion surface (z = 0) along +x, `L int tau(z=0) dx` over the full
     /// film (inlet to cavitation) with `tau` from eq. 17 (N). Sign: positive when the fluid

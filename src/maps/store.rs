@@ -89,7 +89,7 @@ fn field_long_name(name: &str) -> &'static str {
 /// load over at least two node spacings (coarse grids of light loads; steady results of about
 /// half the paper map's points move within the solver tolerance, h0 by < 3e-6 relative).
 /// 7: the friction integral ends at the film rupture point between grid nodes (the Reynolds
-/// condition, `ehl::friction::rupture_fraction`) instead of at the first cavitated node: mu
+/// condition, `ehl::friction::FilmEnd`) instead of at the first cavitated node: mu
 /// no longer steps by ~dx tau / 2 when the rupture crosses a node (up to 3e-5 at light load).
 pub const EHL_SOLVER_REVISION: i64 = 7;
 
