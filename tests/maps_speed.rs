@@ -17,8 +17,10 @@ use tribogear::maps::{MapGrid, MapLookup, SpeedAxis};
 mod bench_common;
 
 /// Speed nodes of the test map: those of configs/envelope.toml, 500 to 6000 rpm in ratios of
-/// at most 1.58 with the paper's 2400 rpm a node.
-const SPEEDS: [f64; 7] = [500.0, 750.0, 1100.0, 1600.0, 2400.0, 3800.0, 6000.0];
+/// at most 1.30 with the paper's 2400 rpm a node.
+const SPEEDS: [f64; 11] = [
+    500.0, 650.0, 845.0, 1095.0, 1425.0, 1850.0, 2400.0, 3020.0, 3795.0, 4770.0, 6000.0,
+];
 
 /// The pair at `s_m` as the mesh names it (tooth 0).
 fn at(s_m: f64, cracked: bool) -> tribogear::dynamics::PairAt {
@@ -62,8 +64,9 @@ fn rel(approx: f64, exact: f64, scale: f64) -> f64 {
 /// load and position interpolants are exact and only the speed interpolation errs), the
 /// lookup against the full EHL solve at that speed, with the paper's 1025 EHL nodes (the
 /// tiny case's 257 leave jumps of 2e-4 in mu along the speed). Bounds: tracker issue 14.
-/// Measured: h0 1.7e-3, h_c 3.4e-3, k_c 5.1e-3, mu 1.3e-2 at one zero crossing of mu
-/// (1.2e-4; elsewhere below 5e-3).
+/// Measured with the 11 nodes (ratios <= 1.30): h0 2.7e-4, h_c 1.5e-3, k_c 3.6e-3, mu 2.0e-3;
+/// with the former 7 (ratios <= 1.58) h0 1.7e-3, h_c 3.4e-3, k_c 5.1e-3, mu 1.3e-2 at one
+/// zero crossing of mu (|mu| 1.2e-4, where a 2 % bound applied; elsewhere below 5e-3).
 #[test]
 fn off_node_speeds_agree_with_the_full_ehl_solver() {
     let mut cfg = tiny(&SPEEDS);
@@ -105,15 +108,7 @@ fn off_node_speeds_agree_with_the_full_ehl_solver() {
                 for (a, b) in worst.iter_mut().zip(e) {
                     *a = a.max(b);
                 }
-                // mu: 0.5 %, except where the friction passes through zero (|mu| below the
-                // floor, 2 % of the largest |mu|: Couette and Poiseuille shear cancel, at
-                // 1e-4 the solver's own noise in speed is of the bound's size): 2 % of the floor
-                let mu_bound = if exact.mu.abs() >= 0.02 * s_mu {
-                    5e-3
-                } else {
-                    2e-2
-                };
-                if !(e[0] <= 5e-3 && e[1] <= 5e-3 && e[2] <= mu_bound && e[3] <= 2e-2) {
+                if !(e[0] <= 5e-3 && e[1] <= 5e-3 && e[2] <= 5e-3 && e[3] <= 2e-2) {
                     bad.push(format!(
                         "{rpm:.1} rpm, F {f:.1} N (node {j}), s {s:e} m (node {k}): relative \
                          errors h0 {:.2e}, h_c {:.2e}, mu {:.2e} ({:e} vs {:e}), k_c {:.2e}",
@@ -142,7 +137,7 @@ fn off_node_speeds_agree_with_the_full_ehl_solver() {
 fn the_law_between_speed_nodes_matches_a_law_built_at_that_speed() {
     let cfg = tiny(&SPEEDS);
     let map = ContactMap::build_in_memory(&cfg, None).unwrap();
-    let rpm = (SPEEDS[4] * SPEEDS[5]).sqrt();
+    let rpm = (SPEEDS[6] * SPEEDS[7]).sqrt();
     let one_cfg = tiny(&[rpm]);
     let one_map = ContactMap::build_in_memory(&one_cfg, None).unwrap();
     let mut blended = law(&cfg, &map, SPEEDS[0]);
@@ -190,7 +185,7 @@ fn the_law_between_speed_nodes_matches_a_law_built_at_that_speed() {
 fn node_speeds_reproduce_a_one_speed_map_bit_for_bit() {
     let cfg = tiny(&SPEEDS);
     let map = ContactMap::build_in_memory(&cfg, None).unwrap();
-    let node = SPEEDS[4];
+    let node = SPEEDS[6];
     let one_cfg = tiny(&[node]);
     let one_map = ContactMap::build_in_memory(&one_cfg, None).unwrap();
     let mut multi = law(&cfg, &map, SPEEDS[0]);

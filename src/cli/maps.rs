@@ -89,6 +89,10 @@ pub struct VerifyArgs {
     /// Seed of the sample generator.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// List the samples above a bound (at most this many per quantity, largest error first):
+    /// speed, load, position, lookup, solver and refined values. JSON lists them all.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    list: usize,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -666,6 +670,45 @@ fn verify(a: VerifyArgs) -> Result<()> {
             }
         };
         print(&report.quantities);
+        for (k, b) in BOUNDS {
+            let rows: Vec<_> = report
+                .above_bound
+                .iter()
+                .filter(|r| r.quantity == k)
+                .take(a.list)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            println!(
+                "  {k} above its bound {b:.1e} (largest {} shown):",
+                rows.len()
+            );
+            println!(
+                "    {:>9} {:>10} {:>11} {:>12} {:>12} {:>12} {:>9} {:>9}",
+                "speed_rpm",
+                "load_n",
+                "position_m",
+                "lookup",
+                "solver",
+                "refined",
+                "rel_err",
+                "beyond"
+            );
+            for r in rows {
+                println!(
+                    "    {:>9.1} {:>10.1} {:>11.5e} {:>12.5e} {:>12.5e} {:>12} {:>9.2e} {:>9.2e}",
+                    r.speed_rpm,
+                    r.load_n,
+                    r.position_m,
+                    r.lookup,
+                    r.solver,
+                    r.refined.map_or("failed".into(), |v| format!("{v:.5e}")),
+                    r.rel_err,
+                    r.rel_err_beyond_solver_resolution
+                );
+            }
+        }
         if report.refined_failed > 0 {
             println!(
                 "  {} of {} refined solves failed: those samples keep their whole error",

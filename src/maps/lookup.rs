@@ -6,9 +6,15 @@
 //! uses the solver's exact compliance dh0/dF at the nodes (eq. 9), so h0 is C1 in load and
 //! its derivative, the compliance the dynamics use, is continuous: load sharing by eq. 12
 //! has no jumps. The other quantities use monotone cubic (Fritsch-Carlson) slopes. Along the
-//! position axis the interpolation is linear. Along the speed axis ([`SpeedAxis`]): the cubic
-//! in ln(speed) through the four nearest nodes, the same weights for every quantity, set once
-//! per time step by [`MapLookup::set_speed_rpm`]. Outside the load and position axes: an
+//! position axis the interpolation is linear, except for the friction coefficient: a cubic
+//! Hermite with monotone node slopes along the axis (`MU_S`), as mu changes sign along the
+//! path where the Couette and Poiseuille shear cancel and grows like a logarithm of the
+//! slide-to-roll ratio beside the pitch point: in the widest cells (the path's ends) the
+//! linear interpolant erred up to 1.9 % of `maps verify`'s floor at light load, the Hermite
+//! 0.06 % (tests/maps_position.rs). (The pair laws blend the two neighbouring position
+//! nodes' laws linearly: h0 and the compliance are smooth along the path.) Along the speed
+//! axis ([`SpeedAxis`]): the cubic in ln(speed) through the four nearest nodes, the same
+//! weights for every quantity, set once per time step by [`MapLookup::set_speed_rpm`]. Outside the load and position axes: an
 //! error, or the edge values when clamping is asked for (h0 is then continued linearly with
 //! the edge compliance); outside the speed axis always an error.
 
@@ -16,7 +22,7 @@ use super::map::{ContactMap, MapError};
 use std::sync::Arc;
 
 /// Quantities stored per node.
-const NQ: usize = 9;
+const NQ: usize = 10;
 /// Quantity index: rigid-body approach h0 (m); its load derivative is the compliance.
 pub const H0: usize = 0;
 /// Quantity index: central film (m).
@@ -31,6 +37,10 @@ pub const SQUEEZE: usize = 6;
 const COMPLIANCE: usize = 7;
 /// Quantity index: the film's dynamic compliance at the map's reference frequency (m/N).
 pub const DYNAMIC_COMPLIANCE: usize = 8;
+/// Quantity index: d mu / ds at the node (1/m), the position slope of the cubic Hermite in
+/// position that [`MU`] uses (monotone slopes along the position axis per speed and load node,
+/// [`position_slopes`]): computed from the map's mu, not stored in it.
+const MU_S: usize = 9;
 
 /// Everything the map says about one tooth-pair contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -313,6 +323,55 @@ fn monotone_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
     m
 }
 
+/// Monotone slopes of y over x for the position Hermite of mu: the Fritsch-Butland interior
+/// slopes of [`monotone_slopes`] and, at the two ends, the three-point (parabolic) end slope
+/// limited to keep the end cell monotone (zero against the end secant's sign, at most three
+/// times the secant where the data turn), as in Fritsch & Carlson's algorithm and Moler's
+/// pchip. The one-sided secant of [`monotone_slopes`] is only first order, which would leave
+/// the end cells (the widest at the path's ends) with the linear interpolant's O(h^2) error.
+fn position_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let mut m = monotone_slopes(x, y);
+    if n < 3 {
+        return m;
+    }
+    let end = |h0: f64, h1: f64, d0: f64, d1: f64| {
+        let e = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+        if e * d0 <= 0.0 {
+            0.0
+        } else if d0 * d1 <= 0.0 && e.abs() > 3.0 * d0.abs() {
+            3.0 * d0
+        } else {
+            e
+        }
+    };
+    let d = |i: usize| (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+    m[0] = end(x[1] - x[0], x[2] - x[1], d(0), d(1));
+    m[n - 1] = end(x[n - 1] - x[n - 2], x[n - 2] - x[n - 3], d(n - 2), d(n - 3));
+    m
+}
+
+/// Cubic Hermite in position on a cell of width `h` (m) at the fraction `w`, from the two
+/// nodes' (value, d/dt in load) `a`, `b` and their position slopes' (value, d/dt) `pa`, `pb`
+/// (per metre): the same combination for the value and for its load derivative.
+#[inline(always)]
+fn position_hermite(
+    w: f64,
+    h: f64,
+    a: (f64, f64),
+    b: (f64, f64),
+    pa: (f64, f64),
+    pb: (f64, f64),
+) -> (f64, f64) {
+    let v = 1.0 - w;
+    let (h00, h01) = ((1.0 + 2.0 * w) * v * v, w * w * (3.0 - 2.0 * w));
+    let (h10, h11) = (h * w * v * v, -h * w * w * v);
+    (
+        h00 * a.0 + h01 * b.0 + h10 * pa.0 + h11 * pb.0,
+        h00 * a.1 + h01 * b.1 + h10 * pa.1 + h11 * pb.1,
+    )
+}
+
 /// Index i with axis[i] <= x < axis[i+1], clamped to [0, n-2].
 #[inline]
 fn cell(axis: &[f64], x: f64) -> usize {
@@ -365,6 +424,18 @@ impl MapLookup {
                         v[COMPLIANCE] = map.ddc[1][di];
                         v[P_MAX] = map.ddc[2][di];
                     }
+                }
+            }
+        }
+        // the position slopes of mu per speed and load node (zero on the dry map)
+        for i in 0..ns {
+            for j in 0..nl {
+                let row: Vec<f64> = (0..np).map(|k| values[(i * np + k) * nl + j][MU]).collect();
+                for (k, m) in position_slopes(&g.positions_m, &row)
+                    .into_iter()
+                    .enumerate()
+                {
+                    values[(i * np + k) * nl + j][MU_S] = m;
                 }
             }
         }
@@ -585,6 +656,20 @@ impl MapLookup {
         for q in [H0, H_C, H_MIN, H_UP, MU, P_MAX, SQUEEZE, DYNAMIC_COMPLIANCE] {
             let (v0, d0) = self.column_at_speed(k, j, t, h, q);
             let (v1, d1) = self.column_at_speed(k + 1, j, t, h, q);
+            if q == MU {
+                // cubic Hermite in position (see `MU_S`)
+                let (v, d) = position_hermite(
+                    ws,
+                    self.s[k + 1] - self.s[k],
+                    (v0, d0),
+                    (v1, d1),
+                    self.column_at_speed(k, j, t, h, MU_S),
+                    self.column_at_speed(k + 1, j, t, h, MU_S),
+                );
+                out[q] = v;
+                dout[q] = d / fc;
+                continue;
+            }
             out[q] = v0 + ws * (v1 - v0);
             dout[q] = (d0 + ws * (d1 - d0)) / fc; // d/dF = (d/du)/F
         }
@@ -734,28 +819,20 @@ impl MapLookup {
         let mut table = vec![[0.0; 4]; cells];
         // only the quantities `some` is asked for in the time loop (the others stay zero)
         for base in (0..cells).step_by(NQ) {
-            for q in [H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE] {
+            for q in [H0, H_C, MU, MU_S, SQUEEZE, DYNAMIC_COMPLIANCE] {
                 table[base + q] = self.blended_one(base + q);
             }
         }
         self.frozen = Some((self.speed.rpm.to_bits(), table.into()));
     }
 
-    /// The speed-blended cubics of quantity `q` on load cell `j` of the position columns `k`
-    /// and `k + 1` (`c0`, `c1`: their indices in `coef` without the speed node): over four
-    /// nodes (the tables are padded), sum_m w_m c_m in the order m = 0..3. Not remembered: a
-    /// two-entry memo per quantity (valid until the weights change) measured slower than this
-    /// blend of 32 adjacent numbers, under a run-up (new weights every step: +3.9 % per
-    /// revolution) and even at a constant off-node speed (+6 % per step): callgrind,
-    /// the probes of tests/maps_speed.rs.
-    #[inline]
-    fn blended(&self, c0: usize, c1: usize) -> [[f64; 4]; 2] {
-        [self.blended_one(c0), self.blended_one(c1)]
-    }
-
     /// The speed-blended cubic of coefficient set `c` (an index into `coef` without the speed
-    /// node): sum_m w_m c_m over four nodes in the order m = 0..3, the one sum `some` and
-    /// `freeze_speed` both use.
+    /// node): sum_m w_m c_m over four nodes in the order m = 0..3 (the tables are padded), the
+    /// one sum `some` and `freeze_speed` both use. Not remembered: a two-entry memo per
+    /// quantity (valid until the weights change) measured slower than this blend of 16
+    /// adjacent numbers, under a run-up (new weights every step: +3.9 % per revolution) and
+    /// even at a constant off-node speed (+6 % per step): callgrind, the probes of
+    /// tests/maps_speed.rs.
     #[inline(always)]
     fn blended_one(&self, c: usize) -> [f64; 4] {
         let sp = &self.speed;
@@ -773,7 +850,8 @@ impl MapLookup {
     /// Values and d/dF of the quantities `qs` (H0, H_C, MU, SQUEEZE, DYNAMIC_COMPLIANCE) at
     /// (`force_n`, `s_m`) and the current speed, both clamped to the map (h0 continues
     /// linearly in load with its edge slope): the time loop's cheap path, one logarithm and
-    /// two Horner cubics per quantity (between speed nodes the cubics' coefficients are first
+    /// two Horner cubics per quantity (four for mu, whose position interpolant is the cubic
+    /// Hermite of [`Self::sample`]; between speed nodes the cubics' coefficients are first
     /// blended over the speed nodes). Range checks are the caller's ([`Self::sample`] does
     /// them).
     #[inline(always)]
@@ -794,17 +872,7 @@ impl MapLookup {
                 c[1] + t * (2.0 * c[2] + t * (3.0 * c[3])),
             )
         };
-        let mut out = [(0.0, 0.0); N];
         let (o0, o1) = ((k * nc + j) * NQ, ((k + 1) * nc + j) * NQ);
-        // value and d/dF from the two columns' (value, d/dt)
-        let finish = |q: usize, (v0, d0): (f64, f64), (v1, d1): (f64, f64)| {
-            let d = (d0 + ws * (d1 - d0)) * scale;
-            let mut v = v0 + ws * (v1 - v0);
-            if q == H0 {
-                v += d * (force_n - fc);
-            }
-            (v, if force_n == fc || q == H0 { d } else { 0.0 })
-        };
         // the node test outside the loop over the quantities, so that the node path (every
         // constant-speed run) stays the short loop it was before the speed axis
         let frozen = match &self.frozen {
@@ -814,27 +882,62 @@ impl MapLookup {
         match (self.speed.node, frozen) {
             (Some(i), _) => {
                 let nsc = self.nsc;
-                for (o, &q) in out.iter_mut().zip(qs.iter()) {
-                    *o = finish(
-                        q,
-                        horner(&self.coef[(o0 + q) * nsc + i]),
-                        horner(&self.coef[(o1 + q) * nsc + i]),
-                    );
-                }
+                self.some_with(qs, k, ws, o0, o1, force_n, fc, scale, |c| {
+                    horner(&self.coef[c * nsc + i])
+                })
             }
             (None, Some(table)) => {
-                for (o, &q) in out.iter_mut().zip(qs.iter()) {
-                    // `freeze_speed` blends these only
-                    debug_assert!(matches!(q, H0 | H_C | MU | SQUEEZE | DYNAMIC_COMPLIANCE));
-                    *o = finish(q, horner(&table[o0 + q]), horner(&table[o1 + q]));
-                }
+                // `freeze_speed` blends these only
+                debug_assert!(qs
+                    .iter()
+                    .all(|q| matches!(*q, H0 | H_C | MU | SQUEEZE | DYNAMIC_COMPLIANCE)));
+                self.some_with(qs, k, ws, o0, o1, force_n, fc, scale, |c| horner(&table[c]))
             }
-            (None, None) => {
-                for (o, &q) in out.iter_mut().zip(qs.iter()) {
-                    let [c0, c1] = self.blended(o0 + q, o1 + q);
-                    *o = finish(q, horner(&c0), horner(&c1));
-                }
+            (None, None) => self.some_with(qs, k, ws, o0, o1, force_n, fc, scale, |c| {
+                horner(&self.blended_one(c))
+            }),
+        }
+    }
+
+    /// The position step of [`Self::some`]: `cubic(c)` gives (value, d/dt) of coefficient set
+    /// `c` at the load fraction; the two position columns start at `o0`, `o1`; linear in
+    /// position at the weight `ws` of column k + 1, except mu (cubic Hermite, `MU_S`). Value
+    /// and d/dF (`scale` = d t / dF); beyond the load axis (`force_n` != `fc`) h0 continues
+    /// linearly and the other derivatives are zero.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn some_with<const N: usize>(
+        &self,
+        qs: [usize; N],
+        k: usize,
+        ws: f64,
+        o0: usize,
+        o1: usize,
+        force_n: f64,
+        fc: f64,
+        scale: f64,
+        cubic: impl Fn(usize) -> (f64, f64),
+    ) -> [(f64, f64); N] {
+        let mut out = [(0.0, 0.0); N];
+        for (o, &q) in out.iter_mut().zip(qs.iter()) {
+            let ((v0, d0), (v1, d1)) = (cubic(o0 + q), cubic(o1 + q));
+            let (mut v, d) = if q == MU {
+                let (v, d) = position_hermite(
+                    ws,
+                    self.s[k + 1] - self.s[k],
+                    (v0, d0),
+                    (v1, d1),
+                    cubic(o0 + MU_S),
+                    cubic(o1 + MU_S),
+                );
+                (v, d * scale)
+            } else {
+                (v0 + ws * (v1 - v0), (d0 + ws * (d1 - d0)) * scale)
+            };
+            if q == H0 {
+                v += d * (force_n - fc);
             }
+            *o = (v, if force_n == fc || q == H0 { d } else { 0.0 });
         }
         out
     }

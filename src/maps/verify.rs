@@ -102,6 +102,24 @@ impl ErrStat {
     }
 }
 
+/// One sample where a bounded quantity misses its bound: where, the three values, and the
+/// errors, relative as in [`ErrStat`].
+#[derive(Debug, Serialize, Clone, PartialEq)]
+pub struct AboveBound {
+    pub quantity: &'static str,
+    pub speed_rpm: f64,
+    pub load_n: f64,
+    pub position_m: f64,
+    /// The lookup's value.
+    pub lookup: f64,
+    /// The reference solve's value (`solver_nodes`).
+    pub solver: f64,
+    /// The refined solve's value (`refined_solver_nodes`); `None` if it failed.
+    pub refined: Option<f64>,
+    pub rel_err: f64,
+    pub rel_err_beyond_solver_resolution: f64,
+}
+
 /// The report of [`verify_map`].
 #[derive(Debug, Serialize)]
 pub struct VerifyReport {
@@ -124,6 +142,9 @@ pub struct VerifyReport {
     pub off_node_samples: usize,
     /// Errors of the samples at `off_node_speeds_rpm` alone.
     pub off_node_quantities: BTreeMap<String, ErrStat>,
+    /// Every sample above a bound, per bounded quantity, largest error first: where a map
+    /// misses, to decide which axis to refine.
+    pub above_bound: Vec<AboveBound>,
 }
 
 /// Small deterministic generator (splitmix64) so verification samples are reproducible
@@ -366,6 +387,7 @@ pub fn verify_map(
     let mut q = BTreeMap::<String, ErrStat>::new();
     let mut q_off = BTreeMap::<String, ErrStat>::new();
     let mut off_samples = 0;
+    let mut above_list = Vec::new();
     for (i, c) in compared.iter().enumerate() {
         let (rpm, f, s) = pts[i];
         let off = off_node_speeds.contains(&rpm);
@@ -378,6 +400,21 @@ pub fn verify_map(
         };
         for &(name, a, e, den) in c {
             let rel = ((a - e) / den).abs();
+            if bound_of(name).is_some_and(|b| rel > b) {
+                let fv = fine_value(name);
+                above_list.push(AboveBound {
+                    quantity: name,
+                    speed_rpm: rpm,
+                    load_n: f,
+                    position_m: s,
+                    lookup: a,
+                    solver: e,
+                    refined: fv,
+                    rel_err: rel,
+                    rel_err_beyond_solver_resolution: fv
+                        .map_or(rel, |fv| beyond_resolution(a, e, fv, den)),
+                });
+            }
             for (stats, take) in [(&mut q, true), (&mut q_off, off)] {
                 if !take {
                     continue;
@@ -415,6 +452,14 @@ pub fn verify_map(
         off_node_speeds_rpm: off_node_speeds,
         off_node_samples: off_samples,
         off_node_quantities: q_off,
+        above_bound: {
+            above_list.sort_by(|x, y| {
+                (x.quantity, y.rel_err)
+                    .partial_cmp(&(y.quantity, x.rel_err))
+                    .expect("finite")
+            });
+            above_list
+        },
     })
 }
 
