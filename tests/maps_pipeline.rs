@@ -222,6 +222,14 @@ fn verify_reports_the_error_beyond_the_reference_resolution() {
         above_any = above_any.max(q.above_bound);
     }
     assert!(r.refined_samples >= above_any);
+    // the listed samples are the ones counted above each bound
+    for (name, _) in BOUNDS {
+        assert_eq!(
+            r.above_bound.iter().filter(|a| a.quantity == name).count(),
+            r.quantities[name].above_bound,
+            "{name}"
+        );
+    }
     let mut bad = map.clone();
     let mu_max = bad.tdc[5].iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for v in bad.tdc[5].iter_mut() {
@@ -245,4 +253,26 @@ fn verify_reports_the_error_beyond_the_reference_resolution() {
                 >= mu.max_rel_err - 2.0 * mu.solver_resolution_at_worst - 1e-12,
         "{mu:?}"
     );
+    // `maps verify --list`: every sample above the mu bound, largest error first, each with
+    // the values it was judged on (the lookup's value is the shifted map's |mu|, not the
+    // solver's), the first one the worst sample of the statistics
+    let listed: Vec<_> = r
+        .above_bound
+        .iter()
+        .filter(|a| a.quantity == "mu")
+        .collect();
+    assert_eq!(listed.len(), r.samples);
+    assert!(listed.windows(2).all(|w| w[0].rel_err >= w[1].rel_err));
+    assert_eq!(listed[0].rel_err, mu.max_rel_err);
+    assert_eq!(
+        [listed[0].speed_rpm, listed[0].load_n, listed[0].position_m],
+        mu.worst_at
+    );
+    let floor = 0.02 * bad.tdc[5].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for a in &listed {
+        let den = a.solver.abs().max(floor);
+        assert!(((a.lookup - a.solver).abs() / den - a.rel_err).abs() < 1e-12);
+        assert!(a.rel_err > 5e-3 && a.rel_err_beyond_solver_resolution <= a.rel_err);
+        assert!(a.refined.is_some(), "every sample above a bound is refined");
+    }
 }
