@@ -14,9 +14,10 @@
 //! 0.06 % (tests/maps_position.rs). (The pair laws blend the two neighbouring position
 //! nodes' laws linearly: h0 and the compliance are smooth along the path.) Along the speed
 //! axis ([`SpeedAxis`]): the cubic in ln(speed) through the four nearest nodes, the same
-//! weights for every quantity, set once per time step by [`MapLookup::set_speed_rpm`]. Outside the load and position axes: an
-//! error, or the edge values when clamping is asked for (h0 is then continued linearly with
-//! the edge compliance); outside the speed axis always an error.
+//! weights for every quantity, set once per time step by [`MapLookup::set_speed_rpm`].
+//! Outside the load and position axes: an error, or the edge values when clamping is asked
+//! for (h0 is then continued linearly with the edge compliance); outside the speed axis always
+//! an error.
 
 use super::map::{ContactMap, MapError};
 use std::sync::Arc;
@@ -370,6 +371,20 @@ fn position_hermite(
         h00 * a.0 + h01 * b.0 + h10 * pa.0 + h11 * pb.0,
         h00 * a.1 + h01 * b.1 + h10 * pa.1 + h11 * pb.1,
     )
+}
+
+/// Where [`MapLookup::some`] reads: position cell `k` and the weight `ws` of its node k + 1,
+/// the coefficient-set offsets `o0`, `o1` of its two columns at the load cell, the load
+/// `force_n` (N), its value clamped to the load axis `fc` (N) and d t / dF `scale` (1/N).
+#[derive(Debug, Clone, Copy)]
+struct ReadAt {
+    k: usize,
+    ws: f64,
+    o0: usize,
+    o1: usize,
+    force_n: f64,
+    fc: f64,
+    scale: f64,
 }
 
 /// Index i with axis[i] <= x < axis[i+1], clamped to [0, n-2].
@@ -879,45 +894,51 @@ impl MapLookup {
             Some((bits, table)) if *bits == self.speed.rpm.to_bits() => Some(table),
             _ => None,
         };
+        let at = ReadAt {
+            k,
+            ws,
+            o0,
+            o1,
+            force_n,
+            fc,
+            scale,
+        };
         match (self.speed.node, frozen) {
             (Some(i), _) => {
                 let nsc = self.nsc;
-                self.some_with(qs, k, ws, o0, o1, force_n, fc, scale, |c| {
-                    horner(&self.coef[c * nsc + i])
-                })
+                self.some_with(qs, at, |c| horner(&self.coef[c * nsc + i]))
             }
             (None, Some(table)) => {
                 // `freeze_speed` blends these only
                 debug_assert!(qs
                     .iter()
                     .all(|q| matches!(*q, H0 | H_C | MU | SQUEEZE | DYNAMIC_COMPLIANCE)));
-                self.some_with(qs, k, ws, o0, o1, force_n, fc, scale, |c| horner(&table[c]))
+                self.some_with(qs, at, |c| horner(&table[c]))
             }
-            (None, None) => self.some_with(qs, k, ws, o0, o1, force_n, fc, scale, |c| {
-                horner(&self.blended_one(c))
-            }),
+            (None, None) => self.some_with(qs, at, |c| horner(&self.blended_one(c))),
         }
     }
 
-    /// The position step of [`Self::some`]: `cubic(c)` gives (value, d/dt) of coefficient set
-    /// `c` at the load fraction; the two position columns start at `o0`, `o1`; linear in
-    /// position at the weight `ws` of column k + 1, except mu (cubic Hermite, `MU_S`). Value
-    /// and d/dF (`scale` = d t / dF); beyond the load axis (`force_n` != `fc`) h0 continues
-    /// linearly and the other derivatives are zero.
-    #[allow(clippy::too_many_arguments)]
+    /// The position step of [`Self::some`] at `at`: `cubic(c)` gives (value, d/dt) of
+    /// coefficient set `c` at the load fraction; linear in position, except mu (cubic
+    /// Hermite, `MU_S`). Value and d/dF; beyond the load axis h0 continues linearly and the
+    /// other derivatives are zero.
     #[inline(always)]
     fn some_with<const N: usize>(
         &self,
         qs: [usize; N],
-        k: usize,
-        ws: f64,
-        o0: usize,
-        o1: usize,
-        force_n: f64,
-        fc: f64,
-        scale: f64,
+        at: ReadAt,
         cubic: impl Fn(usize) -> (f64, f64),
     ) -> [(f64, f64); N] {
+        let ReadAt {
+            k,
+            ws,
+            o0,
+            o1,
+            force_n,
+            fc,
+            scale,
+        } = at;
         let mut out = [(0.0, 0.0); N];
         for (o, &q) in out.iter_mut().zip(qs.iter()) {
             let ((v0, d0), (v1, d1)) = (cubic(o0 + q), cubic(o1 + q));
