@@ -930,35 +930,34 @@ impl MapLookup {
         at: ReadAt,
         cubic: impl Fn(usize) -> (f64, f64),
     ) -> [(f64, f64); N] {
-        let ReadAt {
-            k,
-            ws,
-            o0,
-            o1,
-            force_n,
-            fc,
-            scale,
-        } = at;
+        let (ws, scale) = (at.ws, at.scale);
         let mut out = [(0.0, 0.0); N];
         for (o, &q) in out.iter_mut().zip(qs.iter()) {
-            let ((v0, d0), (v1, d1)) = (cubic(o0 + q), cubic(o1 + q));
+            let ((v0, d0), (v1, d1)) = (cubic(at.o0 + q), cubic(at.o1 + q));
             let (mut v, d) = if q == MU {
                 let (v, d) = position_hermite(
                     ws,
-                    self.s[k + 1] - self.s[k],
+                    self.s[at.k + 1] - self.s[at.k],
                     (v0, d0),
                     (v1, d1),
-                    cubic(o0 + MU_S),
-                    cubic(o1 + MU_S),
+                    cubic(at.o0 + MU_S),
+                    cubic(at.o1 + MU_S),
                 );
                 (v, d * scale)
             } else {
                 (v0 + ws * (v1 - v0), (d0 + ws * (d1 - d0)) * scale)
             };
             if q == H0 {
-                v += d * (force_n - fc);
+                v += d * (at.force_n - at.fc);
             }
-            *o = (v, if force_n == fc || q == H0 { d } else { 0.0 });
+            *o = (
+                v,
+                if at.force_n == at.fc || q == H0 {
+                    d
+                } else {
+                    0.0
+                },
+            );
         }
         out
     }
