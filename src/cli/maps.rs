@@ -76,14 +76,15 @@ pub struct VerifyArgs {
     #[arg(long, value_name = "FILE")]
     maps: Option<PathBuf>,
     /// Random off-grid samples (plus cell centres along the load and position axes). The
-    /// default is dense enough to find the light-load corners where mu errs most: 24 samples
-    /// reported the default map's mu within 0.5 %, 400 find 7 samples above it (dense: 17 of
-    /// 1588; README, operating envelope); 4.7 s on the default map on 2 cores.
+    /// default is dense enough to find the light-load corners where mu errs most (with the
+    /// former linear position interpolant 24 samples reported the default map's mu within
+    /// 0.5 % where 400 found 7 above it; README, operating envelope); 5.1 s on the default map
+    /// on 2 cores.
     #[arg(long, default_value_t = 400)]
     samples: usize,
     /// Random (load, position) samples at the middle (in ln speed) of every speed cell of a
     /// map with several speeds, where the speed interpolation errs most (the envelope map with
-    /// both defaults: 728 samples, 6.8 s).
+    /// both defaults: 888 samples, 9.7 s).
     #[arg(long, default_value_t = 40)]
     speed_samples: usize,
     /// Seed of the sample generator.
