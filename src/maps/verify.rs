@@ -6,8 +6,8 @@
 //! lookup misses a bound, the sample is solved again on the refined grid (2 N - 1 nodes) and
 //! the report also gives the error in excess of the reference's own discretisation error,
 //! |lookup - solve_N| - |solve_2N-1 - solve_N| (the part of the difference an interpolation of
-//! N-node solves can be asked to remove). The envelope map's numbers, and why mu misses its
-//! bound there, are in README.md (operating envelope).
+//! N-node solves can be asked to remove). The envelope map's numbers, and where mu exceeds
+//! its bound until that resolution is taken off, are in README.md (operating envelope).
 
 use super::build::{solve_point, LubricatedPoint, PointSolver};
 use super::grid::MapGrid;
@@ -400,8 +400,16 @@ pub fn verify_map(
         };
         for &(name, a, e, den) in c {
             let rel = ((a - e) / den).abs();
-            if bound_of(name).is_some_and(|b| rel > b) {
-                let fv = fine_value(name);
+            let bound = bound_of(name);
+            // above a bound: the refined value, the error beyond it and its resolution, once
+            // for the list and both statistics
+            let above = bound.is_some_and(|b| rel > b);
+            let fv = if above { fine_value(name) } else { None };
+            let (beyond, resolution) = match fv {
+                Some(fv) => (beyond_resolution(a, e, fv, den), ((fv - e) / den).abs()),
+                None => (rel, 0.0),
+            };
+            if above {
                 above_list.push(AboveBound {
                     quantity: name,
                     speed_rpm: rpm,
@@ -411,8 +419,7 @@ pub fn verify_map(
                     solver: e,
                     refined: fv,
                     rel_err: rel,
-                    rel_err_beyond_solver_resolution: fv
-                        .map_or(rel, |fv| beyond_resolution(a, e, fv, den)),
+                    rel_err_beyond_solver_resolution: beyond,
                 });
             }
             for (stats, take) in [(&mut q, true), (&mut q_off, off)] {
@@ -422,14 +429,10 @@ pub fn verify_map(
                 let st = stats.entry(name.to_string()).or_default();
                 let worst_before = st.max_rel_err;
                 st.add(rel, [rpm, f, s]);
-                let Some(b) = bound_of(name) else {
+                if bound.is_none() {
                     continue;
-                };
-                let (beyond, resolution) = match (rel > b, fine_value(name)) {
-                    (true, Some(fv)) => (beyond_resolution(a, e, fv, den), ((fv - e) / den).abs()),
-                    _ => (rel, 0.0),
-                };
-                st.above_bound += (rel > b) as usize;
+                }
+                st.above_bound += above as usize;
                 if rel.is_finite() {
                     st.max_rel_err_beyond_solver_resolution =
                         st.max_rel_err_beyond_solver_resolution.max(beyond);
