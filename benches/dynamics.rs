@@ -166,7 +166,8 @@ fn bench(c: &mut Criterion) {
         },
     );
     // a constant speed between the nodes of the same map, frozen as `simulate` freezes a
-    // constant-speed run (the map's blend once; the law still blends its own tables)
+    // constant-speed run (the map's and the force laws' blends once; the film arms still
+    // blend the speed nodes at every step)
     let mut off = MapLaw::new(
         MapLookup::new(&multi, mean, true, cfg.maps.clamp).unwrap(),
         table_off,
@@ -175,7 +176,7 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap()
     .with_film(SurrogateFilm::from_config(&cfg));
-    off.lookup.freeze_speed();
+    off.freeze_speed();
     let omega_off = rpm_to_rad_s(mean);
     let mut mesh = GearMesh::new(
         pair.clone(),

@@ -556,7 +556,7 @@ fn revolution_cost_probe() {
     .with_film(SurrogateFilm::from_config(&cfg));
     if mode == "off-node" {
         // as `simulate` runs a constant speed
-        law.lookup.freeze_speed();
+        law.freeze_speed();
     }
     let mut mesh = GearMesh::new(
         pair.clone(),
@@ -663,6 +663,78 @@ fn cases_sharing_a_cache_equal_fresh_simulations_bit_for_bit() {
     }
     // laws: TDC (lubricated) and DDC/traditional (dry) at cracks 0 and 0.7
     assert_eq!(cache.laws_built(), 4);
+}
+
+/// `MapLaw::freeze_speed` (a constant-speed run between speed nodes builds every law's cells
+/// at its speed once, src/dynamics/laws.rs) answers as the blending law, bit for bit: the
+/// force, stiffness and curvature over deflections below the onset, through the load range and
+/// beyond the largest load, the onsets and the film onset gap, along the whole path of the
+/// healthy and the cracked tooth, at off-node speeds in the end and inner cells (and at a node,
+/// where nothing is held); after a speed change it blends again, as a fresh law. Mutations:
+/// the held cells' compliance taken at the next node, or their deflections without the film
+/// allowance, make this test fail.
+#[test]
+fn a_frozen_law_answers_as_the_blending_one_bit_for_bit() {
+    let cfg = tiny(&SPEEDS);
+    let map = ContactMap::build_in_memory(&cfg, None).unwrap();
+    let bits3 = |r: Result<(f64, f64, f64), _>| {
+        let (f, k, c) = r.unwrap();
+        [f.to_bits(), k.to_bits(), c.to_bits()]
+    };
+    for rpm in [520.0, 1400.0, 2400.0, 2650.0, 5900.0] {
+        let blending = law(&cfg, &map, rpm);
+        let mut frozen = blending.clone();
+        frozen.freeze_speed();
+        let (s_min, s_max) = blending.lookup.position_range_m();
+        let (_, f_max) = blending.lookup.load_range_n();
+        let (mut asked, mut unloaded, mut beyond) = (0, 0, 0.0f64);
+        for cracked in [false, true] {
+            for k in 0..=40 {
+                let s = s_min + (s_max - s_min) * k as f64 / 40.0;
+                let p = at(s, cracked);
+                let (o0, o1) = blending.onset_m(p);
+                assert_eq!(frozen.onset_m(p), (o0, o1), "{rpm} rpm, s {s:e} m");
+                assert_eq!(
+                    frozen.film_onset_gap_m(s, cracked).to_bits(),
+                    blending.film_onset_gap_m(s, cracked).to_bits()
+                );
+                // deflections from below the onset to past the largest load's (the tiny
+                // map clamps there: the law continues linearly)
+                let mut top = o1 + 1e-6;
+                while blending.force_curvature(p, top).unwrap().0 < 1.2 * f_max {
+                    top += 2.0 * (top - o1);
+                }
+                for i in 0..=60 {
+                    let delta = o0 - 2e-7 + (top - o0 + 2e-7) * i as f64 / 60.0;
+                    let got = frozen.force_curvature(p, delta);
+                    assert_eq!(
+                        bits3(got),
+                        bits3(blending.force_curvature(p, delta)),
+                        "{rpm} rpm, s {s:e} m, delta {delta:e} m"
+                    );
+                    let f = got.unwrap().0;
+                    (unloaded, beyond) = (unloaded + (f == 0.0) as usize, beyond.max(f / f_max));
+                    asked += 1;
+                }
+            }
+        }
+        assert_eq!(asked, 2 * 41 * 61);
+        // the deflections covered the ramp below the onset and loads past the map's largest
+        assert!(
+            unloaded >= 2 * 41 && beyond > 1.0,
+            "{unloaded} unloaded, F/F_max {beyond}"
+        );
+        // moved on: blends again, as a fresh law at the new speed
+        let moved = (rpm * 1.07f64).min(5990.0);
+        frozen.set_speed_rpm(moved).unwrap();
+        let fresh = law(&cfg, &map, moved);
+        let p = at(0.5 * (s_min + s_max), true);
+        let delta = fresh.onset_m(p).1 + 2e-6;
+        assert_eq!(
+            bits3(frozen.force_curvature(p, delta)),
+            bits3(fresh.force_curvature(p, delta))
+        );
+    }
 }
 
 /// `MapLookup::freeze_speed` (a constant-speed run's blend of the speed nodes done once,

@@ -470,8 +470,9 @@ pub fn simulate_in(
         ModelLaw::Table(law) => integrate(cfg, &cs, profile, law, progress)?,
         ModelLaw::Map(mut law) => {
             if profile.is_none() {
-                // the whole run at one speed: the map's speed blend once, not at every step
-                law.lookup.freeze_speed();
+                // the whole run at one speed: the speed blends of the map and of the force
+                // laws once, not at every step (bit-identical)
+                law.freeze_speed();
             }
             integrate(cfg, &cs, profile, *law, progress)?
         }

@@ -196,7 +196,8 @@ pub fn plant_from_config(cfg: &Config, pair: &GearPair, k_mean_n_per_m: f64) -> 
 /// blended over the speed nodes with the lookup's weights ([`crate::maps::SpeedAxis`]), and
 /// the inverse law is the same Hermite construction on the blended data, built only for the
 /// cells a step uses (remembered per law until the speed changes): forces are interpolated
-/// in speed at fixed load, as `maps verify` checks the map.
+/// in speed at fixed load, as `maps verify` checks the map. A run at one speed between nodes
+/// builds every law's cells at it once instead ([`MapLaw::freeze_speed`]).
 #[derive(Debug, Clone)]
 pub struct MapLaw {
     /// Contact map view at the law's current speed.
@@ -221,6 +222,10 @@ pub struct MapLaw {
     /// them, which dates the remembered blended cells.
     speed: crate::maps::SpeedWeights,
     epoch: u64,
+    /// The force laws and onsets of every law at one speed between nodes, built by
+    /// [`MapLaw::freeze_speed`] for a run that stays there, with the epoch they belong to:
+    /// the same cells the blended path builds, so the same numbers.
+    held: Option<(u64, LawNode)>,
     /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
     f_max: f64,
     clamps: bool,
@@ -762,6 +767,7 @@ impl MapLaw {
             blend,
             np,
             epoch: 1,
+            held: None,
         };
         law.datum_m = law.datum_at_speed();
         Ok(law)
@@ -907,6 +913,61 @@ impl MapLaw {
         Ok(())
     }
 
+    /// For a run that stays at the current speed: between speed nodes, build the force laws
+    /// and onsets of every law at it once (as a speed node has them), so the time loop reads
+    /// them as at a node instead of through the per-law blended cells; and the lookup's
+    /// speed blend once ([`crate::maps::MapLookup::freeze_speed`]). The cells are those the
+    /// blended path builds (the same blended gap closures, compliances and Hermite
+    /// construction), so the answers are the same bits. Nothing to do at a node speed or on a
+    /// one-speed map; a later speed change goes back to blending. Costs one build of the
+    /// laws' cells (2 n_positions (n_loads + 1) cells).
+    pub fn freeze_speed(&mut self) {
+        self.lookup.freeze_speed();
+        self.held = None;
+        let (None, Some(b)) = (self.speed.node, &self.blend) else {
+            return;
+        };
+        let (sp, d, nn, laws) = (&self.speed, self.datum_m, b.nn, 2 * self.np);
+        let mut inverse = InverseLaws {
+            stride: nn + 1,
+            delta: Vec::with_capacity(laws * (nn + 1)),
+            cells: Vec::with_capacity(laws * nn),
+            hint: Vec::with_capacity(laws),
+        };
+        let mut onset_m = Vec::with_capacity(laws);
+        let (mut delta, mut k_e) = (vec![0.0; nn], vec![0.0; nn]);
+        for l in 0..laws {
+            for j in 0..nn {
+                delta[j] = d + b.gap(sp, l, j);
+                k_e[j] = 1.0 / b.blend(sp, l, j, 1);
+            }
+            inverse.push(&delta, &b.force, &k_e);
+            onset_m.push(delta[0]);
+        }
+        self.held = Some((
+            self.epoch,
+            LawNode {
+                inverse,
+                datum_m: d,
+                onset_m,
+                arms: Vec::new(),
+            },
+        ));
+    }
+
+    /// The node-form tables the law reads at the current speed: a speed node's, the held ones
+    /// of [`MapLaw::freeze_speed`], or the one node of a one-speed map; `None` between speed
+    /// nodes without held tables (the blended path).
+    #[inline(always)]
+    fn node_form(&self) -> Option<&LawNode> {
+        match (self.speed.node, &self.blend, &self.held) {
+            (Some(i), _, _) => Some(&self.nodes[i]),
+            (None, Some(_), Some((e, n))) if *e == self.epoch => Some(n),
+            (None, Some(_), _) => None,
+            (None, None, _) => Some(&self.nodes[0]),
+        }
+    }
+
     /// The film allowance D at the current speed: the largest onset gap over all laws.
     #[inline]
     fn datum_at_speed(&self) -> f64 {
@@ -946,14 +1007,13 @@ impl MapLaw {
     /// Onset deflections of laws `l` and `l + 1` at the current speed (m).
     #[inline(always)]
     fn onsets(&self, l: usize) -> (f64, f64) {
-        let sp = &self.speed;
-        match (sp.node, &self.blend) {
-            (Some(i), _) => (self.nodes[i].onset_m[l], self.nodes[i].onset_m[l + 1]),
+        match (self.node_form(), &self.blend) {
+            (Some(n), _) => (n.onset_m[l], n.onset_m[l + 1]),
             (None, Some(b)) => (
-                self.datum_m + b.onset_gap(sp, self.epoch, l),
-                self.datum_m + b.onset_gap(sp, self.epoch, l + 1),
+                self.datum_m + b.onset_gap(&self.speed, self.epoch, l),
+                self.datum_m + b.onset_gap(&self.speed, self.epoch, l + 1),
             ),
-            (None, None) => (self.nodes[0].onset_m[l], self.nodes[0].onset_m[l + 1]),
+            (None, None) => unreachable!("a one-speed law has node-form tables"),
         }
     }
 
@@ -1019,7 +1079,13 @@ impl PairLaw for MapLaw {
         let (k, w) = self.lookup.position_cell(pair.s_m);
         let l = pair.cracked as usize * self.np + k;
         let sp = &self.speed;
-        let [(f0, d0, e0), (f1, d1, e1)] = match (sp.node, &self.blend) {
+        let [(f0, d0, e0), (f1, d1, e1)] = match (self.node_form(), &self.blend) {
+            (Some(nd), _) => {
+                if delta_m <= nd.onset_m[l].min(nd.onset_m[l + 1]) {
+                    return Ok((0.0, 0.0, 0.0));
+                }
+                nd.inverse.eval_pair(l, delta_m)
+            }
             (None, Some(b)) => {
                 let (oa, ob) = self.onsets(l);
                 if delta_m <= oa.min(ob) {
@@ -1030,13 +1096,7 @@ impl PairLaw for MapLaw {
                 let (y, _) = b.eval(sp, self.epoch, self.datum_m, l + 1, delta_m, j);
                 [x, y]
             }
-            _ => {
-                let nd = &self.nodes[sp.node.unwrap_or(0)];
-                if delta_m <= nd.onset_m[l].min(nd.onset_m[l + 1]) {
-                    return Ok((0.0, 0.0, 0.0));
-                }
-                nd.inverse.eval_pair(l, delta_m)
-            }
+            (None, None) => unreachable!("a one-speed law has node-form tables"),
         };
         let f = f0 + w * (f1 - f0);
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
