@@ -919,8 +919,9 @@ impl MapLaw {
     /// speed blend once ([`crate::maps::MapLookup::freeze_speed`]). The cells are those the
     /// blended path builds (the same blended gap closures, compliances and Hermite
     /// construction), so the answers are the same bits. Nothing to do at a node speed or on a
-    /// one-speed map; a later speed change goes back to blending. Costs one build of the
-    /// laws' cells (2 n_positions (n_loads + 1) cells).
+    /// one-speed map; a later speed change goes back to blending. Costs one build of every
+    /// cell (per tooth, position node and load node of the laws: callgrind, about 3.6 M
+    /// instructions on the paper map's grid, a fifth of a revolution's).
     pub fn freeze_speed(&mut self) {
         self.lookup.freeze_speed();
         self.held = None;
