@@ -231,6 +231,14 @@ pub struct MapLaw {
     clamps: bool,
 }
 
+/// What a [`MapLaw`] reads its force laws and onsets from at its current speed.
+enum Tables<'a> {
+    /// Node form: a speed node's tables or the held ones of [`MapLaw::freeze_speed`].
+    Node(&'a LawNode),
+    /// Between speed nodes: the per-law blended cells.
+    Blended(&'a Blended),
+}
+
 /// A [`MapLaw`]'s tables at one speed node.
 #[derive(Debug, Clone)]
 struct LawNode {
@@ -956,16 +964,16 @@ impl MapLaw {
         ));
     }
 
-    /// The node-form tables the law reads at the current speed: a speed node's, the held ones
-    /// of [`MapLaw::freeze_speed`], or the one node of a one-speed map; `None` between speed
-    /// nodes without held tables (the blended path).
+    /// The tables the law reads at the current speed: node form (a speed node's, the held
+    /// ones of [`MapLaw::freeze_speed`], or the one node of a one-speed map), else the
+    /// blended path between speed nodes.
     #[inline(always)]
-    fn node_form(&self) -> Option<&LawNode> {
+    fn tables(&self) -> Tables<'_> {
         match (self.speed.node, &self.blend, &self.held) {
-            (Some(i), _, _) => Some(&self.nodes[i]),
-            (None, Some(_), Some((e, n))) if *e == self.epoch => Some(n),
-            (None, Some(_), _) => None,
-            (None, None, _) => Some(&self.nodes[0]),
+            (Some(i), _, _) => Tables::Node(&self.nodes[i]),
+            (None, Some(_), Some((e, n))) if *e == self.epoch => Tables::Node(n),
+            (None, Some(b), _) => Tables::Blended(b),
+            (None, None, _) => Tables::Node(&self.nodes[0]),
         }
     }
 
@@ -1008,13 +1016,12 @@ impl MapLaw {
     /// Onset deflections of laws `l` and `l + 1` at the current speed (m).
     #[inline(always)]
     fn onsets(&self, l: usize) -> (f64, f64) {
-        match (self.node_form(), &self.blend) {
-            (Some(n), _) => (n.onset_m[l], n.onset_m[l + 1]),
-            (None, Some(b)) => (
+        match self.tables() {
+            Tables::Node(n) => (n.onset_m[l], n.onset_m[l + 1]),
+            Tables::Blended(b) => (
                 self.datum_m + b.onset_gap(&self.speed, self.epoch, l),
                 self.datum_m + b.onset_gap(&self.speed, self.epoch, l + 1),
             ),
-            (None, None) => unreachable!("a one-speed law has node-form tables"),
         }
     }
 
@@ -1080,14 +1087,14 @@ impl PairLaw for MapLaw {
         let (k, w) = self.lookup.position_cell(pair.s_m);
         let l = pair.cracked as usize * self.np + k;
         let sp = &self.speed;
-        let [(f0, d0, e0), (f1, d1, e1)] = match (self.node_form(), &self.blend) {
-            (Some(nd), _) => {
+        let [(f0, d0, e0), (f1, d1, e1)] = match self.tables() {
+            Tables::Node(nd) => {
                 if delta_m <= nd.onset_m[l].min(nd.onset_m[l + 1]) {
                     return Ok((0.0, 0.0, 0.0));
                 }
                 nd.inverse.eval_pair(l, delta_m)
             }
-            (None, Some(b)) => {
+            Tables::Blended(b) => {
                 let (oa, ob) = self.onsets(l);
                 if delta_m <= oa.min(ob) {
                     return Ok((0.0, 0.0, 0.0));
@@ -1097,7 +1104,6 @@ impl PairLaw for MapLaw {
                 let (y, _) = b.eval(sp, self.epoch, self.datum_m, l + 1, delta_m, j);
                 [x, y]
             }
-            (None, None) => unreachable!("a one-speed law has node-form tables"),
         };
         let f = f0 + w * (f1 - f0);
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
