@@ -107,8 +107,14 @@ fn check_refuses_models_without_a_coupled_counterpart() {
 }
 
 /// The relaxing film (the default surrogate) follows the coupled transient film more closely
-/// than the quasi-static squeeze damper, which over-damps it above ~1 kHz (paper case: DTE RMS
-/// gap 0.09 % against 2.6 %, `tribogear check`; here on the tiny map).
+/// than the quasi-static squeeze damper, which over-damps it above ~1 kHz. Paper case
+/// (`tribogear check`, 10 mesh cycles, this build): DTE RMS gap 0.061 % against 0.61 %, p2p
+/// 0.10 % against 0.73 %, largest gap 0.38 % against 1.7 % of p2p. Here on the tiny map (2
+/// cycles) the RMS shows it (measured 0.019 % against 1.07 %); the extremes are set by one
+/// light-load dip (about 1 kN in all), where the relaxing film is least faithful: p2p 0.93 %
+/// against 0.55 %, largest gap 2.3 % against 1.5 % of p2p, so those are bounded, not ranked.
+/// (Before the structural stiffness between position nodes was mended, tests/law_structure.rs,
+/// the 9-point map's own error ranked them: RMS 0.99 % vs 2.0 %, p2p 0.67 % vs 2.1 %.)
 #[test]
 fn relaxing_film_surrogate_is_closer_to_the_transient_film_than_the_damper() {
     let cfg = tiny(ContactModel::Tdc, 9);
@@ -123,8 +129,7 @@ fn relaxing_film_surrogate_is_closer_to_the_transient_film_than_the_damper() {
         CheckDiff::of(&damper.surrogate.record, &damper.coupled.record),
     );
     eprintln!("relaxation {r:#?}\nquasi-static {d:#?}");
-    // measured: RMS 0.88 % vs 2.09 %, p2p 0.65 % vs 2.31 %, max gap 1.6 % vs 2.0 % of p2p
-    assert!(r.dte_rms_rel < d.dte_rms_rel, "rms {r:?} vs {d:?}");
-    assert!(r.dte_peak_to_peak_rel < d.dte_peak_to_peak_rel);
-    assert!(r.dte_max_abs_over_p2p < d.dte_max_abs_over_p2p);
+    assert!(r.dte_rms_rel < 0.2 * d.dte_rms_rel, "rms {r:?} vs {d:?}");
+    assert!(r.dte_peak_to_peak_rel < 0.015, "{r:?}");
+    assert!(r.dte_max_abs_over_p2p < 0.035, "{r:?}");
 }

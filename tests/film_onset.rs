@@ -160,12 +160,14 @@ fn each_pair_obeys_its_own_deformation_coordination() {
             "{residuals:?}"
         );
         for (r, _, flex) in &residuals {
-            // within 1 % of the structural deflection F / k_li (~20 um): the law blends its
-            // per-node laws at a fixed deflection with k_li at the nodes, the check uses
-            // k_li(s) and the lookup's h0 at a fixed force (up to 0.11 um apart here, second
-            // order in the position cell)
+            // within 0.5 % of the structural deflection F / k_li (~20 um): the law blends its
+            // per-node laws at a fixed deflection (with the table's k_li(s) put in between
+            // them), the check uses the lookup's h0 at a fixed force, second order in the
+            // position cell apart. Measured: -3.9e-3 to 4e-5 of F / k_li; with the nodes'
+            // k_li carried linearly between them (before tests/law_structure.rs),
+            // -6.9e-3 to 7.4e-3
             assert!(
-                r.abs() < 0.01 * flex,
+                r.abs() < 0.005 * flex,
                 "theta {theta}: residual {r:e} m, F/k_li {flex:e}"
             );
         }

@@ -202,7 +202,11 @@ fn check_margins(v: &serde_json::Value) {
         let listed = modes.iter().find(|m| m.0 == near).unwrap();
         assert!(listed.1 >= RESONANCE_MIN_MESH_ENERGY, "{listed:?}");
         for m in modes.iter().filter(|m| m.1 >= RESONANCE_MIN_MESH_ENERGY) {
-            assert!((f - m.0).abs() / m.0 >= sep, "{m:?} nearer than {near}");
+            // (the nearest mode itself ties with sep up to rounding)
+            assert!(
+                (f - m.0).abs() / m.0 >= sep * (1.0 - 1e-12),
+                "{m:?} nearer than {near}"
+            );
         }
         let band = r["nearest_mode_band_hz"].as_array().unwrap();
         let (lo, hi) = (band[0].as_f64().unwrap(), band[1].as_f64().unwrap());

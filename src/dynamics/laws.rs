@@ -19,6 +19,8 @@ use crate::stiffness::StiffnessError;
 pub struct StiffnessTable {
     s0_m: f64,
     ds_m: f64,
+    /// 1 / ds_m (1/m): the time loop multiplies instead of dividing.
+    per_ds_per_m: f64,
     healthy_n_per_m: Vec<f64>,
     cracked_n_per_m: Vec<f64>,
 }
@@ -42,6 +44,7 @@ impl StiffnessTable {
         Ok(Self {
             s0_m: a,
             ds_m: ds,
+            per_ds_per_m: 1.0 / ds,
             healthy_n_per_m: healthy,
             cracked_n_per_m: cracked,
         })
@@ -57,6 +60,7 @@ impl StiffnessTable {
         Self {
             s0_m: self.s0_m,
             ds_m: self.ds_m,
+            per_ds_per_m: self.per_ds_per_m,
             healthy_n_per_m,
             cracked_n_per_m,
         }
@@ -75,7 +79,7 @@ impl StiffnessTable {
         } else {
             &self.healthy_n_per_m
         };
-        let x = ((s_m - self.s0_m) / self.ds_m).clamp(0.0, (v.len() - 1) as f64);
+        let x = ((s_m - self.s0_m) * self.per_ds_per_m).clamp(0.0, (v.len() - 1) as f64);
         let i = (x as usize).min(v.len() - 2);
         let f = x - i as f64;
         v[i] + f * (v[i + 1] - v[i])
@@ -187,7 +191,9 @@ pub fn plant_from_config(cfg: &Config, pair: &GearPair, k_mean_n_per_m: f64) -> 
 ///
 /// Given the mesh deflection, F comes from the inverse law F(delta), tabulated at the load
 /// nodes with its exact slope dF/d delta = 1/(1/k_li + dh0/dF) = k_e of eq. 10 and
-/// interpolated by cubic Hermite (no inner iteration).
+/// interpolated by cubic Hermite (no inner iteration); between position nodes the two
+/// nodes' laws are blended linearly, with the stiffness table's k_li at the pair's own
+/// position ([`MapLaw::force_curvature`]).
 ///
 /// Speed ([`MapLaw::set_speed_rpm`], per time step): every table above (inverse laws, onsets,
 /// the light-load extension, film arms) is built at each speed node of the map. At a node
@@ -229,6 +235,10 @@ pub struct MapLaw {
     /// Largest tabulated load (N) and whether the lookup clamps, cached for `force`.
     f_max: f64,
     clamps: bool,
+    /// Structural compliance 1/k_li (m/N) at every law's position node, laid out as the
+    /// inverse laws: what the node laws were built with, so that `force_curvature` can put
+    /// the table's own k_li(s) between the nodes (see [`MapLaw::force_curvature`]).
+    node_flex_m_per_n: Vec<f64>,
 }
 
 /// What a [`MapLaw`] reads its force laws and onsets from at its current speed.
@@ -349,8 +359,8 @@ impl Blended {
         [da, db, a, ka, c2, c3]
     }
 
-    /// F, dF/d delta, d2F/d delta2 of law `l` at `delta_m`, datum `d`, epoch `epoch`,
-    /// starting the cell search at `guess`; and the cell found.
+    /// F, dF/d delta, d2F/d delta2 and d3F/d delta3 of law `l` at `delta_m`, datum `d`,
+    /// epoch `epoch`, starting the cell search at `guess`; and the cell found.
     #[inline(always)]
     fn eval(
         &self,
@@ -360,7 +370,7 @@ impl Blended {
         l: usize,
         delta_m: f64,
         guess: usize,
-    ) -> ((f64, f64, f64), usize) {
+    ) -> ([f64; 4], usize) {
         let (e, mj, mc) = self.memo[l].get();
         let inside = |c: &[f64; 6]| c[0] <= delta_m && delta_m < c[1];
         let (j, c) = if e == epoch && inside(&mc) {
@@ -368,7 +378,7 @@ impl Blended {
         } else {
             let g0 = self.onset_gap(sp, epoch, l);
             if delta_m < d + g0 {
-                return ((0.0, 0.0, 0.0), 0);
+                return ([0.0; 4], 0);
             }
             // the gap closures at j and j + 1 carried along for the cell
             let gap = |j: usize| if j == 0 { g0 } else { self.gap(sp, l, j) };
@@ -398,11 +408,12 @@ impl Blended {
         let [d0, _, c0, c1, c2, c3] = c;
         let x = delta_m - d0;
         (
-            (
+            [
                 c0 + x * (c1 + x * (c2 + x * c3)),
                 c1 + x * (2.0 * c2 + x * (3.0 * c3)),
                 2.0 * c2 + x * (6.0 * c3),
-            ),
+                6.0 * c3,
+            ],
             j,
         )
     }
@@ -565,7 +576,7 @@ impl InverseLaws {
     /// F, dF/d delta and d2F/d delta2 of law `l` at `delta_m` >= 0, and the cell it fell in.
     /// The search tries cell `guess` and its neighbours first.
     #[inline(always)]
-    fn eval_from(&self, l: usize, delta_m: f64, guess: usize) -> ((f64, f64, f64), usize) {
+    fn eval_from(&self, l: usize, delta_m: f64, guess: usize) -> ([f64; 4], usize) {
         let nc = self.stride - 1;
         let cells = &self.cells[l * nc..(l + 1) * nc];
         let h0 = guess.min(nc - 1);
@@ -580,7 +591,7 @@ impl InverseLaws {
             let d = &self.delta[l * self.stride..(l + 1) * self.stride];
             if delta_m < d[0] {
                 // below the onset: no load
-                return ((0.0, 0.0, 0.0), 0);
+                return ([0.0; 4], 0);
             }
             let j = d.partition_point(|&x| x <= delta_m).max(1) - 1;
             j.min(nc - 1)
@@ -588,11 +599,12 @@ impl InverseLaws {
         let [d0, _, c0, c1, c2, c3] = cells[j];
         let x = delta_m - d0;
         (
-            (
+            [
                 c0 + x * (c1 + x * (c2 + x * c3)),
                 c1 + x * (2.0 * c2 + x * (3.0 * c3)),
                 2.0 * c2 + x * (6.0 * c3),
-            ),
+                6.0 * c3,
+            ],
             j,
         )
     }
@@ -601,7 +613,7 @@ impl InverseLaws {
     /// nodes, the same tooth) at one deflection. Law `l` starts from its previous cell;
     /// law `l + 1`, whose cells follow the same load nodes, from the one law `l` found.
     #[inline(always)]
-    fn eval_pair(&self, l: usize, delta_m: f64) -> [(f64, f64, f64); 2] {
+    fn eval_pair(&self, l: usize, delta_m: f64) -> [[f64; 4]; 2] {
         let hint = &self.hint[l];
         let (a, j) = self.eval_from(l, delta_m, hint.get() as usize);
         hint.set(j as u32);
@@ -761,9 +773,19 @@ impl MapLaw {
             }
             b
         });
+        let node_flex_m_per_n = (0..2)
+            .flat_map(|c| {
+                let table = &table;
+                lookup
+                    .positions_m()
+                    .iter()
+                    .map(move |&s| 1.0 / table.k_li_n_per_m(s, c == 1))
+            })
+            .collect();
         let mut law = Self {
             f_max,
             clamps: lookup.clamps(),
+            node_flex_m_per_n,
             speed: *lookup.speed_weights(),
             lookup,
             table,
@@ -1081,13 +1103,26 @@ impl PairLaw for MapLaw {
     }
 
     /// F(delta) by linear blending in position of the two neighbouring nodes' inverse laws
-    /// (cubic Hermite in delta, so the curvature is that of the blended cubics).
+    /// (cubic Hermite in delta, so the curvature is that of the blended cubics), with the
+    /// structural compliance 1/k_li(s) of the stiffness table at the pair's own position.
+    ///
+    /// Why the last part: the blend carries the nodes' structural compliances linearly
+    /// between the map's position nodes (up to 0.49 mm apart at the path's ends on the
+    /// 121-point axis), where k_li(s) of eq. 10 is curved: 0.05-0.13 % of the compliance at a
+    /// cell's middle, which put the 1500 rpm `check --film steady-damped` DTE RMS gap at
+    /// 0.130 % instead of 0.056 % (3 mesh cycles; README, eqs. 2 and 12). The blended law is
+    /// taken as g_b(F), the blend's own gap closure, with structural compliance c_b, the
+    /// linear blend of the node values; the pair's law is then g(F) = g_b(F) + e F with
+    /// e = 1/k_li(s) - c_b (a series spring, zero at a node). One Newton step on it from the
+    /// blended force, F = F_b / (1 + k_b e), is exact for a linear law and errs by
+    /// O((k_b e)^2) otherwise (|k_b e| <= 1.3e-3 here); its slope is the derivative of that
+    /// expression, so force and stiffness stay consistent (tests/law_structure.rs).
     #[inline(always)]
     fn force_curvature(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64, f64), ContactError> {
         let (k, w) = self.lookup.position_cell(pair.s_m);
         let l = pair.cracked as usize * self.np + k;
         let sp = &self.speed;
-        let [(f0, d0, e0), (f1, d1, e1)] = match self.tables() {
+        let [[f0, d0, e0, t0], [f1, d1, e1, t1]] = match self.tables() {
             Tables::Node(nd) => {
                 if delta_m <= nd.onset_m[l].min(nd.onset_m[l + 1]) {
                     return Ok((0.0, 0.0, 0.0));
@@ -1105,7 +1140,13 @@ impl PairLaw for MapLaw {
                 [x, y]
             }
         };
-        let f = f0 + w * (f1 - f0);
+        let fb = f0 + w * (f1 - f0);
+        let kb = d0 + w * (d1 - d0);
+        let cb = e0 + w * (e1 - e0);
+        let (ca, cz) = (self.node_flex_m_per_n[l], self.node_flex_m_per_n[l + 1]);
+        let e = 1.0 / self.table.k_li_n_per_m(pair.s_m, pair.cracked) - (ca + w * (cz - ca));
+        let q = 1.0 / (1.0 + kb * e);
+        let f = fb * q;
         if !self.clamps && f > self.f_max * (1.0 + 1e-12) {
             return Err(ContactError::AboveMap {
                 force_n: f,
@@ -1113,7 +1154,13 @@ impl PairLaw for MapLaw {
                 max_n: self.f_max,
             });
         }
-        Ok((f, d0 + w * (d1 - d0), e0 + w * (e1 - e0)))
+        // the first and second derivatives of F_b q with q = 1 / (1 + k_b e): q' = -e k_b' q^2,
+        // q'' = -e k_b'' q^2 + 2 q'^2 / q (the second sizes the Taylor remainders of
+        // `advance_linear` and the load-sharing slopes, so it is the exact one)
+        let tb = t0 + w * (t1 - t0);
+        let dq = -e * cb * q * q;
+        let ddq = -e * tb * q * q + 2.0 * dq * dq / q;
+        Ok((f, kb * q + fb * dq, cb * q + 2.0 * kb * dq + fb * ddq))
     }
 
     #[inline(always)]
