@@ -573,8 +573,8 @@ impl InverseLaws {
         self.hint.push(std::cell::Cell::new(0));
     }
 
-    /// F, dF/d delta and d2F/d delta2 of law `l` at `delta_m` >= 0, and the cell it fell in.
-    /// The search tries cell `guess` and its neighbours first.
+    /// F, dF/d delta, d2F/d delta2 and d3F/d delta3 of law `l` at `delta_m` >= 0, and the
+    /// cell it fell in. The search tries cell `guess` and its neighbours first.
     #[inline(always)]
     fn eval_from(&self, l: usize, delta_m: f64, guess: usize) -> ([f64; 4], usize) {
         let nc = self.stride - 1;
@@ -1115,8 +1115,9 @@ impl PairLaw for MapLaw {
     /// linear blend of the node values; the pair's law is then g(F) = g_b(F) + e F with
     /// e = 1/k_li(s) - c_b (a series spring, zero at a node). One Newton step on it from the
     /// blended force, F = F_b / (1 + k_b e), is exact for a linear law and errs by
-    /// O((k_b e)^2) otherwise (|k_b e| <= 1.3e-3 here); its slope is the derivative of that
-    /// expression, so force and stiffness stay consistent (tests/law_structure.rs).
+    /// O((k_b e)^2) otherwise (|k_b e| <= 1.3e-3 here); its slope and curvature are the
+    /// derivatives of that expression, so force, stiffness and the integrator's Taylor
+    /// remainders stay consistent (tests/law_structure.rs).
     #[inline(always)]
     fn force_curvature(&self, pair: PairAt, delta_m: f64) -> Result<(f64, f64, f64), ContactError> {
         let (k, w) = self.lookup.position_cell(pair.s_m);
