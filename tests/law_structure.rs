@@ -5,8 +5,9 @@
 //!
 //! Why: the map's position cells are up to 0.49 mm wide at the path's ends (121 points),
 //! where k_li is curved; the linear carry-over moved the 1500 rpm `check --film
-//! steady-damped` DTE RMS by 0.08 % and made it depend on the map's position spacing
-//! (0.130 % with 121 positions, 0.053 % with 241; README, known gaps).
+//! steady-damped` DTE RMS gap by 0.07 % and made it depend on the map's position spacing
+//! (3 mesh cycles: 0.130 % with 121 positions, 0.053 % with 241; now 0.056 % and 0.053 %;
+//! README, eqs. 2 and 12).
 
 use tribogear::config::Config;
 use tribogear::dynamics::case::CaseSetup;
@@ -95,10 +96,8 @@ fn laws(amp: f64) -> (MapLaw, MapLaw, Vec<f64>) {
 #[test]
 fn a_pair_sees_the_tables_k_li_at_its_own_position() {
     let (one, two, nodes) = laws(0.002);
-    let (a, e) = (one.table.positions_m().next().unwrap(), {
-        two.table.positions_m().last().unwrap()
-    });
     let samples: Vec<f64> = one.table.positions_m().collect();
+    let (a, e) = (samples[0], samples[samples.len() - 1]);
     let ds = samples[1] - samples[0];
     let mut worst = 0.0f64;
     let mut cells = 0;
