@@ -405,18 +405,23 @@ impl Blended {
             self.memo[l].set((epoch, j, c));
             (j, c)
         };
-        let [d0, _, c0, c1, c2, c3] = c;
-        let x = delta_m - d0;
-        (
-            [
-                c0 + x * (c1 + x * (c2 + x * c3)),
-                c1 + x * (2.0 * c2 + x * (3.0 * c3)),
-                2.0 * c2 + x * (6.0 * c3),
-                6.0 * c3,
-            ],
-            j,
-        )
+        (cell_at(&c, delta_m), j)
     }
+}
+
+/// F, dF/d delta, d2F/d delta2 and d3F/d delta3 at `delta_m` of an inverse-law cell
+/// [delta_j, delta_j+1, c0, c1, c2, c3] (the cubic in delta - delta_j of [`InverseLaws`] and
+/// [`Blended::cell`]).
+#[inline(always)]
+fn cell_at(c: &[f64; 6], delta_m: f64) -> [f64; 4] {
+    let [d0, _, c0, c1, c2, c3] = *c;
+    let x = delta_m - d0;
+    [
+        c0 + x * (c1 + x * (c2 + x * c3)),
+        c1 + x * (2.0 * c2 + x * (3.0 * c3)),
+        2.0 * c2 + x * (6.0 * c3),
+        6.0 * c3,
+    ]
 }
 
 /// What a tooth pair does below the lightest load of a map: the physics that continues the
@@ -596,17 +601,7 @@ impl InverseLaws {
             let j = d.partition_point(|&x| x <= delta_m).max(1) - 1;
             j.min(nc - 1)
         };
-        let [d0, _, c0, c1, c2, c3] = cells[j];
-        let x = delta_m - d0;
-        (
-            [
-                c0 + x * (c1 + x * (c2 + x * c3)),
-                c1 + x * (2.0 * c2 + x * (3.0 * c3)),
-                2.0 * c2 + x * (6.0 * c3),
-                6.0 * c3,
-            ],
-            j,
-        )
+        (cell_at(&cells[j], delta_m), j)
     }
 
     /// [`InverseLaws::eval_from`] for the neighbouring laws `l` and `l + 1` (two position
@@ -1123,7 +1118,7 @@ impl PairLaw for MapLaw {
         let (k, w) = self.lookup.position_cell(pair.s_m);
         let l = pair.cracked as usize * self.np + k;
         let sp = &self.speed;
-        let [[f0, d0, e0, t0], [f1, d1, e1, t1]] = match self.tables() {
+        let [n0, n1] = match self.tables() {
             Tables::Node(nd) => {
                 if delta_m <= nd.onset_m[l].min(nd.onset_m[l + 1]) {
                     return Ok((0.0, 0.0, 0.0));
@@ -1141,9 +1136,8 @@ impl PairLaw for MapLaw {
                 [x, y]
             }
         };
-        let fb = f0 + w * (f1 - f0);
-        let kb = d0 + w * (d1 - d0);
-        let cb = e0 + w * (e1 - e0);
+        // F, slope, curvature and its derivative of the position blend
+        let [fb, kb, cb, tb]: [f64; 4] = std::array::from_fn(|i| n0[i] + w * (n1[i] - n0[i]));
         let (ca, cz) = (self.node_flex_m_per_n[l], self.node_flex_m_per_n[l + 1]);
         let e = 1.0 / self.table.k_li_n_per_m(pair.s_m, pair.cracked) - (ca + w * (cz - ca));
         let q = 1.0 / (1.0 + kb * e);
@@ -1158,7 +1152,6 @@ impl PairLaw for MapLaw {
         // the first and second derivatives of F_b q with q = 1 / (1 + k_b e): q' = -e k_b' q^2,
         // q'' = -e k_b'' q^2 + 2 q'^2 / q (the second sizes the Taylor remainders of
         // `advance_linear` and the load-sharing slopes, so it is the exact one)
-        let tb = t0 + w * (t1 - t0);
         let dq = -e * cb * q * q;
         let ddq = -e * tb * q * q + 2.0 * dq * dq / q;
         Ok((f, kb * q + fb * dq, cb * q + 2.0 * kb * dq + fb * ddq))
