@@ -512,7 +512,10 @@ fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
 /// the TDC revolution on the one-speed paper map, 5376 steps; the others on the paper map's
 /// data copied to four speed nodes: `run-up` 2450 -> 2850 rpm in one revolution (5782 steps),
 /// `slow-run-up` the shipped run-up's 1200 rpm/s about 2650 rpm (5404 steps), `off-node` a
-/// constant 2650 rpm with the lookup frozen as `simulate` runs it (5376 steps).
+/// constant 2650 rpm with the lookup frozen as `simulate` runs it (5376 steps), `held-profile`
+/// the same through the profile loop (a constant 2650 rpm profile, 5376 steps): what a
+/// profile run would cost if its speed never moved the map's interpolation, the floor of
+/// any scheme that holds the speed.
 #[test]
 #[ignore]
 fn revolution_cost_probe() {
@@ -523,7 +526,8 @@ fn revolution_cost_probe() {
     use tribogear::dynamics::GearMesh;
     use tribogear::geometry::rpm_to_rad_s;
     let mode = std::env::var("REV_COST_MODE").unwrap_or_else(|_| "constant".into());
-    let run_up = mode == "run-up" || mode == "slow-run-up";
+    let held = mode == "held-profile";
+    let run_up = mode == "run-up" || mode == "slow-run-up" || held;
     let runs: usize = std::env::var("REV_COST_RUNS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -540,6 +544,9 @@ fn revolution_cost_probe() {
     if mode == "slow-run-up" {
         (v0, v1) = (mean - 600.0 * 60.0 / mean, mean + 600.0 * 60.0 / mean);
     }
+    if held {
+        (v0, v1) = (mean, mean);
+    }
     let multi = bench_common::speeds_copied(&map, &[2000.0, 2400.0, 2900.0, 3500.0]);
     let (m, rpm) = match mode.as_str() {
         "constant" => (&map, 2400.0),
@@ -554,7 +561,7 @@ fn revolution_cost_probe() {
     )
     .unwrap()
     .with_film(SurrogateFilm::from_config(&cfg));
-    if mode == "off-node" {
+    if mode == "off-node" || held {
         // as `simulate` runs a constant speed
         law.freeze_speed();
     }

@@ -51,8 +51,11 @@ fn point(t_s: f64, speed_rpm: f64, torque_n_m: f64) -> ProfilePoint {
 
 /// Terms of the absolute-frame energy balance over a profile run with `steps_per_mesh` at the
 /// profile's top mesh frequency (J): (input work, output work, damping loss, mesh work,
-/// change of KE + V).
-fn energy_terms(cfg: &Config, profile: &Profile, steps_per_mesh: usize) -> [f64; 5] {
+/// change of KE + V). `locate`: the integrator splits its steps where the pairs in contact
+/// change (`Newmark::step_located`, what runs do); the powers here are integrated by the
+/// trapezoidal rule over whole steps, which is the integrator's own quadrature only when it
+/// does not split them.
+fn energy_terms(cfg: &Config, profile: &Profile, steps_per_mesh: usize, locate: bool) -> [f64; 5] {
     let mut cfg = cfg.clone();
     cfg.simulation.steps_per_mesh = steps_per_mesh;
     let cs = CaseSetup::new(&cfg).unwrap();
@@ -63,7 +66,8 @@ fn energy_terms(cfg: &Config, profile: &Profile, steps_per_mesh: usize) -> [f64;
     let mut drive = ProfileDrive::new(profile, &plant);
     let mut state = profile_start(&plant, profile, cs.k_mean_n_per_m, cfg.gear.backlash_m);
     let mut op = drive.apply(&mut plant, state.t);
-    let nm = Newmark::new(&plant, dt);
+    let mut nm = Newmark::new(&plant, dt);
+    nm.locate_contact_changes = locate;
     let ev = nm
         .initial_acceleration(&plant, &mut mesh, &mut state)
         .unwrap();
@@ -138,11 +142,11 @@ fn run_up_energy_balances_to_the_integrators_error() {
     )
     .unwrap();
     let mut residuals = Vec::new();
-    for spm in [32, 64] {
-        let [w_in, w_out, w_c, w_mesh, de] = energy_terms(&cfg, &p, spm);
+    for (spm, locate) in [(32, false), (64, false), (32, true), (64, true)] {
+        let [w_in, w_out, w_c, w_mesh, de] = energy_terms(&cfg, &p, spm, locate);
         let residual = w_in - w_out - w_c + w_mesh - de;
         eprintln!(
-            "{spm} steps/mesh: input {w_in:.4} J, output {w_out:.4} J, damping {w_c:.3e} J, \
+            "{spm} steps/mesh (split at contact changes: {locate}): input {w_in:.4} J, output {w_out:.4} J, damping {w_c:.3e} J, \
              mesh {w_mesh:.4e} J, change of KE + V {de:.4} J; residual {residual:.3e} J ({:.2e} of the input)",
             residual / w_in
         );
@@ -162,9 +166,12 @@ fn run_up_energy_balances_to_the_integrators_error() {
         );
         residuals.push(residual.abs() / w_in);
     }
-    // measured 4.4e-5 and 2.2e-5: first order, because Coulomb friction changes sign at the
-    // pitch point (a jump in the mesh power, which the trapezoidal rule integrates to O(dt));
-    // dropping the inertial term J_p alpha would leave 1/2 J_p (w1^2 - w0^2) = 127 J (2.7 %)
+    // measured 4.4e-5 and 2.2e-5 with whole steps: first order, because Coulomb friction
+    // changes sign at the pitch point (a jump in the mesh power, which the trapezoidal rule
+    // integrates to O(dt)); with the steps split where pairs enter and leave 2.2e-5 and
+    // 1.9e-5 (the whole-step quadrature above no longer follows the integrator's parts, so
+    // only the bound is asserted there); dropping the inertial term J_p alpha would leave
+    // 1/2 J_p (w1^2 - w0^2) = 127 J (2.7 %)
     assert!(residuals.iter().all(|&r| r < 1e-4), "{residuals:?}");
     assert!(
         residuals[0] / residuals[1] > 1.5,

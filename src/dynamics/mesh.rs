@@ -197,6 +197,7 @@ pub struct MeshMemory {
     last_arm_delta: [(u32, f64); 2],
     last_delta_m: f64,
     t_prepared_s: f64,
+    clock: [f64; 3],
 }
 
 /// Gear mesh over a pair law `P`.
@@ -243,6 +244,11 @@ pub struct GearMesh<P> {
     last_delta_m: f64,
     /// Time of the latest `prepare` (s; NaN before the first).
     t_prepared_s: f64,
+    /// The pinion angle (rad), speed (rad/s) and angular acceleration (rad/s^2) that timed the
+    /// latest `prepare`, at `t_prepared_s`: [`MeshLaw::contact_change_s`] carries the angle
+    /// forward from them (exact at constant speed and inside a profile segment) instead of
+    /// looking the profile up again.
+    clock: [f64; 3],
     /// Whether friction and film still have to be evaluated in this step.
     friction_pending: bool,
     /// What the latest evaluation knows about its neighbourhood, for
@@ -301,6 +307,7 @@ impl<P: PairLaw> GearMesh<P> {
             last_arm_delta: [(u32::MAX, 0.0); 2],
             last_delta_m: f64::NAN,
             t_prepared_s: f64::NAN,
+            clock: [0.0; 3],
             friction_pending: true,
             local: Local::default(),
         }
@@ -329,6 +336,18 @@ impl<P: PairLaw> GearMesh<P> {
         }
     }
 
+    /// Pinion angle that times the mesh at `t_s` (rad): the nominal rotation, or the
+    /// profile's (looked up from the current segment hint, which is not moved).
+    fn theta_at(&self, t_s: f64) -> f64 {
+        match &self.profile {
+            None => self.theta0_rad + self.omega_pinion_rad_s * t_s,
+            Some((p, hint)) => {
+                let mut h = *hint;
+                self.theta0_rad + p.at(t_s, &mut h).angle_rad
+            }
+        }
+    }
+
     /// The pairs in contact after the latest [`MeshLaw::prepare`]: (pinion tooth, mesh
     /// position s (m), cracked) per slot.
     pub fn slot_pairs(&self) -> [Option<(u32, f64, bool)>; 2] {
@@ -345,6 +364,7 @@ impl<P: PairLaw> GearMesh<P> {
             last_arm_delta: self.last_arm_delta,
             last_delta_m: self.last_delta_m,
             t_prepared_s: self.t_prepared_s,
+            clock: self.clock,
         }
     }
 
@@ -355,6 +375,7 @@ impl<P: PairLaw> GearMesh<P> {
         self.last_arm_delta = m.last_arm_delta;
         self.last_delta_m = m.last_delta_m;
         self.t_prepared_s = m.t_prepared_s;
+        self.clock = m.clock;
     }
 
     /// Load sharing at a positive deflection: forces, slopes and curvatures per slot.
@@ -383,9 +404,18 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
     #[inline(always)]
     fn prepare(&mut self, t_s: f64) -> Result<(), ContactError> {
         let theta = match &mut self.profile {
-            None => self.theta0_rad + self.omega_pinion_rad_s * t_s,
+            None => {
+                let theta = self.theta0_rad + self.omega_pinion_rad_s * t_s;
+                self.clock = [theta, self.omega_pinion_rad_s, 0.0];
+                theta
+            }
             Some((p, hint)) => {
                 let op = p.at(t_s, hint);
+                self.clock = [
+                    self.theta0_rad + op.angle_rad,
+                    op.omega_rad_s,
+                    op.alpha_rad_s2,
+                ];
                 self.omega_pinion_rad_s = op.omega_rad_s;
                 self.law
                     .set_speed_rpm(op.omega_rad_s * 60.0 / std::f64::consts::TAU)?;
@@ -459,6 +489,38 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
             };
         }
         Ok(())
+    }
+
+    /// A pair enters at s_A when the travel r_bp theta passes a whole number of base pitches
+    /// and leaves at s_E when it passes a whole number plus (s_E - s_A) / p_b (the contact
+    /// ratio's fraction): the first such crossing between the angles at `t0_s` and `t1_s`,
+    /// with the angle taken linear in time over the interval (exact at constant speed; under
+    /// a profile its error is second order in the interval). The angles come from the latest
+    /// `prepare` when `t0_s` is its time (the time loop's case), else from the clock.
+    fn contact_change_s(&self, t0_s: f64, t1_s: f64) -> Option<f64> {
+        let p = &self.pair;
+        let per_rad = p.pinion.base_m / p.base_pitch_m;
+        let (theta0, theta1) = if t0_s == self.t_prepared_s {
+            let [th, w, a] = self.clock;
+            let h = t1_s - t0_s;
+            (th, th + h * (w + 0.5 * a * h))
+        } else {
+            (self.theta_at(t0_s), self.theta_at(t1_s))
+        };
+        let (u0, u1) = (theta0 * per_rad, theta1 * per_rad);
+        // no forward rotation over the interval (or no number): no change
+        if u1.partial_cmp(&u0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        let exit = ((p.s_end_m - p.s_start_m) / p.base_pitch_m).fract();
+        // the next entry (integer u) and exit (integer + exit) above u0
+        let entry = u0.floor() + 1.0;
+        let mut leave = u0.floor() + exit;
+        if leave <= u0 {
+            leave += 1.0;
+        }
+        let u = entry.min(leave);
+        (u < u1).then(|| t0_s + (u - u0) / (u1 - u0) * (t1_s - t0_s))
     }
 
     fn arms(&self) -> [(f64, f64); 2] {

@@ -130,6 +130,13 @@ pub trait MeshLaw {
     fn arms(&self) -> [(f64, f64); 2];
     /// Forces at deflection `eps_m` and its rate `eps_dot_m_s`.
     fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, ContactError>;
+    /// The first time in (`t0_s`, `t1_s`) at which the set of tooth pairs in contact changes
+    /// (a pair enters or leaves the path of contact), if any: where the mesh force jumps with
+    /// the clock, so that the integrator can end a sub-step there (see
+    /// [`crate::dynamics::Newmark::step`]). None by default.
+    fn contact_change_s(&self, _t0_s: f64, _t1_s: f64) -> Option<f64> {
+        None
+    }
     /// Move the latest evaluation `ev` by (`d_eps`, `d_epsdot`) along its tangent, without
     /// evaluating again: the integrator's last Newton update when the linearisation error
     /// is below its tolerance. `accept` gets estimates of the Taylor remainders (N) of the

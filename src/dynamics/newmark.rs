@@ -103,6 +103,10 @@ pub struct Newmark {
     /// estimated error is below `tol_m / 8`: usually one mesh evaluation per step instead of
     /// two. `false` evaluates at every iterate (the reference the tests compare with).
     pub linear_acceptance: bool,
+    /// End a sub-step where the pairs in contact change ([`Newmark::step_located`]); off,
+    /// every step is one plain step (the check mode compares its two windows so, as its
+    /// coupled window steps plainly).
+    pub locate_contact_changes: bool,
 }
 
 /// Safety factor of the linear acceptance on its Taylor-remainder estimate.
@@ -135,6 +139,7 @@ impl Newmark {
             tol_m: 1e-13,
             max_iter: 100,
             linear_acceptance: true,
+            locate_contact_changes: true,
         }
     }
 
@@ -166,6 +171,74 @@ impl Newmark {
                     / plant.m[i];
         }
         Ok(ev)
+    }
+
+    /// This integrator with step `dt` (s) instead: the same plant, tolerances and
+    /// acceptance.
+    fn with_step(&self, plant: &Plant, dt: f64) -> Self {
+        Self {
+            tol_m: self.tol_m,
+            max_iter: self.max_iter,
+            linear_acceptance: self.linear_acceptance,
+            locate_contact_changes: self.locate_contact_changes,
+            ..Self::new(plant, dt)
+        }
+    }
+
+    /// [`Newmark::step`] with the step split where the set of pairs in contact changes
+    /// ([`MeshLaw::contact_change_s`]), when `locate_contact_changes` is set. A pair entering
+    /// or leaving makes the mesh force jump at a time of the clock; a step across it averages
+    /// the accelerations on both sides as if the jump were at the step's middle, an impulse
+    /// error of (jump) x (offset) that recurs at the same phase in every mesh cycle: first
+    /// order in the step (the paper case's DTE p2p 1.6 % high at 128 steps per mesh, README
+    /// "Time step"). Split there, each part is a plain Newmark step and the acceleration
+    /// after the jump comes from the equations of motion with the new pairs (q and v are
+    /// continuous), so the run stays second order. `set_time(plant, t)` is called before
+    /// every part with the time the part ends at (a profile's drive sets its torques there).
+    /// The state after the step is at t + dt, as without a split.
+    pub fn step_located<L: MeshLaw>(
+        &self,
+        plant: &mut Plant,
+        law: &mut L,
+        state: &mut State,
+        set_time: &mut dyn FnMut(&mut Plant, f64),
+    ) -> Result<StepOutput, DynamicsError> {
+        let (t0, t_end) = (state.t, state.t + self.dt);
+        // a jump closer than this to a step's end is taken at that end
+        let near = 1e-6 * self.dt;
+        let mut extra = 0;
+        while let Some(t_e) = self
+            .locate_contact_changes
+            .then(|| law.contact_change_s(state.t, t_end))
+            .flatten()
+        {
+            if t_e >= t_end - near {
+                break;
+            }
+            // up to just before the jump (the old pairs), then restart just after it
+            let (before, after) = (t_e - 1e-9 * self.dt, t_e + 1e-9 * self.dt);
+            if before > state.t + near {
+                set_time(plant, before);
+                let out = self
+                    .with_step(plant, before - state.t)
+                    .step(plant, law, state)?;
+                extra += out.iterations;
+            }
+            state.t = after;
+            set_time(plant, after);
+            self.initial_acceleration(plant, law, state)?;
+            extra += 1;
+        }
+        set_time(plant, t_end);
+        if state.t == t0 {
+            return self.step(plant, law, state);
+        }
+        let mut out = self
+            .with_step(plant, t_end - state.t)
+            .step(plant, law, state)?;
+        state.t = t_end;
+        out.iterations += extra;
+        Ok(out)
     }
 
     /// Advance `state` by one step. The mesh law is prepared for the new time first.

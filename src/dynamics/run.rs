@@ -201,8 +201,9 @@ pub fn advance<L: MeshLaw>(
     mut on_step: impl FnMut(usize),
 ) -> Result<u64, DynamicsError> {
     let mut iterations = 0;
+    let mut plant = plant.clone();
     for i in 0..n {
-        let out = nm.step(plant, law, state)?;
+        let out = nm.step_located(&mut plant, law, state, &mut |_, _| {})?;
         iterations += out.iterations as u64;
         if let Some(r) = record.as_deref_mut() {
             r.push(state, &out);
@@ -273,8 +274,9 @@ impl<'a> ProfileDrive<'a> {
         op
     }
 
-    /// One step of `nm` from `state` under the profile: the torques at the new time level,
-    /// then the step; the step's output and the operating state.
+    /// One step of `nm` from `state` under the profile ([`Newmark::step_located`]): the
+    /// torques at the end of each part of the step, then the part; the step's output and the
+    /// operating state at its end.
     #[inline]
     pub fn step<L: MeshLaw>(
         &mut self,
@@ -283,8 +285,11 @@ impl<'a> ProfileDrive<'a> {
         law: &mut L,
         state: &mut State,
     ) -> Result<(StepOutput, Operating), DynamicsError> {
-        let op = self.apply(plant, state.t + nm.dt);
-        Ok((nm.step(plant, law, state)?, op))
+        let mut op = None;
+        let out = nm.step_located(plant, law, state, &mut |pl, t| {
+            op = Some(self.apply(pl, t));
+        })?;
+        Ok((out, op.expect("set before the step's last part")))
     }
 }
 

@@ -81,7 +81,10 @@ impl CheckCase {
         } else {
             map_law(cfg, map, cs.table.clone(), lubricated)?
         };
-        let nm = Newmark::new(&cs.plant, run.dt_s());
+        // both windows step plainly: the coupled window does not split its steps where the
+        // pairs change, so the surrogate's does not either, and their gap stays the maps'
+        let mut nm = Newmark::new(&cs.plant, run.dt_s());
+        nm.locate_contact_changes = false;
         Ok(Self {
             cs,
             nm,

@@ -1,0 +1,167 @@
+//! Steps across a change of the pairs in contact (src/dynamics/newmark.rs,
+//! `Newmark::step_located`; src/dynamics/mesh.rs, `contact_change_s`). When a tooth pair
+//! enters or leaves the path of contact the mesh stiffness jumps at a time of the clock;
+//! a Newmark step across the jump is first order in the step, a step split there keeps
+//! Newmark's second order.
+//!
+//! References: (1) a mass on a spring whose stiffness jumps from k1 to k2 at t_s under a
+//! constant force, in closed form (the free response about the static deflection before the
+//! jump, continued with the state at t_s after it); (2) the pair geometry itself
+//! (`GearPair::pairs_in_contact`): the mesh's change times must be where its answer changes.
+//! Mutations: `locate_contact_changes` off (the old stepping) fails (1); the exit fraction
+//! or the entry taken one pitch late in `contact_change_s` fails (2); the acceleration not
+//! recomputed after the jump fails (1).
+
+use tribogear::config::Config;
+use tribogear::dynamics::mesh::{GearMesh, PairAt, PairLaw, Surface};
+use tribogear::dynamics::{ContactError, MeshEvaluation, MeshLaw, Newmark, Plant, State, NDOF};
+use tribogear::geometry::GearPair;
+
+/// A spring k1 that becomes k2 at `t_switch_s`, along z_p (the others pinned).
+struct Switched {
+    k1: f64,
+    k2: f64,
+    t_switch_s: f64,
+    k: f64,
+}
+
+impl MeshLaw for Switched {
+    fn prepare(&mut self, t_s: f64) -> Result<(), ContactError> {
+        self.k = if t_s < self.t_switch_s {
+            self.k1
+        } else {
+            self.k2
+        };
+        Ok(())
+    }
+    fn arms(&self) -> [(f64, f64); 2] {
+        [(0.0, 0.0); 2]
+    }
+    fn evaluate(&mut self, eps: f64, _eps_dot: f64) -> Result<MeshEvaluation, ContactError> {
+        let mut ev = MeshEvaluation::NONE;
+        ev.mesh_force_n = self.k * eps;
+        ev.d_force_d_eps = self.k;
+        Ok(ev)
+    }
+    fn contact_change_s(&self, t0_s: f64, t1_s: f64) -> Option<f64> {
+        (t0_s < self.t_switch_s && self.t_switch_s < t1_s).then_some(self.t_switch_s)
+    }
+}
+
+/// The paper pinion's mass on one and two pairs' stiffness under the nominal tooth force.
+const M: f64 = 1.7;
+const K1: f64 = 3.6e8;
+const K2: f64 = 6.3e8;
+const F0: f64 = 1.0e4;
+
+/// Exact z(t): f0/k1 (1 - cos w1 t) up to t_s, then about f0/k2 with the state at t_s.
+fn exact(t: f64, t_s: f64) -> f64 {
+    let (w1, w2) = ((K1 / M).sqrt(), (K2 / M).sqrt());
+    if t <= t_s {
+        return F0 / K1 * (1.0 - (w1 * t).cos());
+    }
+    let (z, v) = (
+        F0 / K1 * (1.0 - (w1 * t_s).cos()),
+        F0 / K1 * w1 * (w1 * t_s).sin(),
+    );
+    let x = t - t_s;
+    F0 / K2 + (z - F0 / K2) * (w2 * x).cos() + v / w2 * (w2 * x).sin()
+}
+
+/// |z - exact| at the end of 3 T1 (T1 the period on k1) in steps of T1 / `per_period`,
+/// relative to the static deflection f0 / k2, with the jump a quarter of a step into the step
+/// nearest 1.37 T1 (the same place in the step at every resolution, so that the old
+/// stepping's error, (jump) x (offset from the step's middle), is the same multiple of the
+/// step).
+fn error(per_period: usize, locate: bool) -> f64 {
+    let mut plant = Plant {
+        m: [1.0, 1.0, M, 1.0, 1.0, 1.0],
+        c: [0.0; NDOF],
+        k: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        f_ext: [0.0, 0.0, F0, 0.0, 0.0, 0.0],
+        a: [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+    };
+    let dt = 2.0 * std::f64::consts::PI / (K1 / M).sqrt() / per_period as f64;
+    let t_s = ((1.37 * per_period as f64).floor() + 0.25) * dt;
+    let mut nm = Newmark::new(&plant, dt);
+    nm.locate_contact_changes = locate;
+    let mut law = Switched {
+        k1: K1,
+        k2: K2,
+        t_switch_s: t_s,
+        k: K1,
+    };
+    let mut st = State {
+        t: 0.0,
+        q: [0.0; NDOF],
+        v: [0.0; NDOF],
+        a: [0.0; NDOF],
+    };
+    nm.initial_acceleration(&plant, &mut law, &mut st).unwrap();
+    for _ in 0..3 * per_period {
+        nm.step_located(&mut plant, &mut law, &mut st, &mut |_, _| {})
+            .unwrap();
+    }
+    (st.q[2] - exact(st.t, t_s)).abs() / (F0 / K2)
+}
+
+#[test]
+fn a_step_split_at_a_stiffness_jump_is_second_order() {
+    let order = |e: &[f64]| (e[0] / e[1]).log2();
+    let located: Vec<f64> = [64, 128, 256].iter().map(|&n| error(n, true)).collect();
+    let plain: Vec<f64> = [64, 128, 256].iter().map(|&n| error(n, false)).collect();
+    eprintln!("split {located:?}, plain {plain:?}");
+    for w in located.windows(2) {
+        assert!((1.8..2.3).contains(&order(w)), "split: {located:?}");
+    }
+    // the old stepping: first order, and the larger error from 128 steps per period on
+    assert!((0.7..1.3).contains(&order(&plain[1..])), "plain: {plain:?}");
+    assert!(plain[1] > 2.0 * located[1] && plain[2] > 4.0 * located[2]);
+}
+
+/// A pair law that carries no load: only the mesh's clock is exercised.
+struct Idle;
+
+impl PairLaw for Idle {
+    fn force(&self, _pair: PairAt, _delta_m: f64) -> Result<(f64, f64), ContactError> {
+        Ok((0.0, 0.0))
+    }
+    fn surface(&self, _pair: PairAt, _force_n: f64) -> Result<Surface, ContactError> {
+        Ok(Surface::dry(0.0))
+    }
+}
+
+#[test]
+fn contact_changes_are_where_the_pairs_in_contact_change() {
+    let cfg = Config::paper();
+    let pair = GearPair::from_config(&cfg).unwrap();
+    let omega = 2400.0 * std::f64::consts::TAU / 60.0;
+    let mut mesh = GearMesh::new(pair.clone(), Idle, omega, 0.0, 0.0, None);
+    // three mesh periods, 1/128 of one per interval, the entries (at whole periods from
+    // theta0 = 0) moved off the intervals' ends: every entry and exit is found once, at the
+    // time where the set changes (to 1e-9 of the interval), and no other
+    let t_mesh = std::f64::consts::TAU / omega / cfg.gear.teeth_pinion as f64;
+    let dt = t_mesh / 128.0;
+    mesh.theta0_rad = 0.3 * omega * dt;
+    let teeth = |t: f64| {
+        pair.pairs_in_contact(mesh.theta0_rad + omega * t)
+            .map(|p| p.map(|p| p.pinion_tooth))
+    };
+    let mut changes = 0;
+    for i in 0..3 * 128 {
+        let (t0, t1) = (i as f64 * dt, (i + 1) as f64 * dt);
+        match mesh.contact_change_s(t0, t1) {
+            Some(t_e) => {
+                changes += 1;
+                assert!(t0 < t_e && t_e < t1);
+                assert_eq!(teeth(t_e - 1e-9 * dt), teeth(t0), "interval {i}");
+                assert_ne!(teeth(t_e + 1e-9 * dt), teeth(t0), "interval {i}");
+                // nothing changes between the change and the interval's end
+                assert_eq!(teeth(t_e + 1e-9 * dt), teeth(t1), "interval {i}");
+            }
+            None => assert_eq!(teeth(t1), teeth(t0), "interval {i}"),
+        }
+    }
+    // an entry and an exit per mesh period
+    assert_eq!(changes, 6);
+}
