@@ -494,9 +494,11 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
     /// A pair enters at s_A when the travel r_bp theta passes a whole number of base pitches
     /// and leaves at s_E when it passes a whole number plus (s_E - s_A) / p_b (the contact
     /// ratio's fraction): the first such crossing between the angles at `t0_s` and `t1_s`,
-    /// with the angle taken linear in time over the interval (exact at constant speed; under
-    /// a profile its error is second order in the interval). The angles come from the latest
-    /// `prepare` when `t0_s` is its time (the time loop's case), else from the clock.
+    /// its time interpolated linearly in the angle over the interval (exact at constant
+    /// speed; under a profile its error is second order in the interval). When `t0_s` is the
+    /// latest `prepare`'s time (the time loop's case) the angle at `t1_s` is carried from that
+    /// prepare's angle, speed and acceleration (exact inside a profile segment), else both
+    /// are looked up.
     fn contact_change_s(&self, t0_s: f64, t1_s: f64) -> Option<f64> {
         let p = &self.pair;
         let per_rad = p.pinion.base_m / p.base_pitch_m;

@@ -133,7 +133,7 @@ pub trait MeshLaw {
     /// The first time in (`t0_s`, `t1_s`) at which the set of tooth pairs in contact changes
     /// (a pair enters or leaves the path of contact), if any: where the mesh force jumps with
     /// the clock, so that the integrator can end a sub-step there (see
-    /// [`crate::dynamics::Newmark::step`]). None by default.
+    /// [`crate::dynamics::Newmark::step_located`]). None by default.
     fn contact_change_s(&self, _t0_s: f64, _t1_s: f64) -> Option<f64> {
         None
     }
