@@ -14,7 +14,8 @@
 
 use tribogear::config::Config;
 use tribogear::dynamics::mesh::{GearMesh, PairAt, PairLaw, Surface};
-use tribogear::dynamics::{ContactError, MeshEvaluation, MeshLaw, Newmark, Plant, State, NDOF};
+use tribogear::dynamics::samples::SdofStep;
+use tribogear::dynamics::{ContactError, MeshEvaluation, MeshLaw, Newmark, State, NDOF};
 use tribogear::geometry::GearPair;
 
 /// A spring k1 that becomes k2 at `t_switch_s`, along z_p (the others pinned).
@@ -48,24 +49,25 @@ impl MeshLaw for Switched {
     }
 }
 
-/// The paper pinion's mass on one and two pairs' stiffness under the nominal tooth force.
-const M: f64 = 1.7;
-const K1: f64 = 3.6e8;
+/// The paper pinion's mass on one pair's stiffness under the nominal tooth force (the step
+/// response of `dynamics::samples`), and the two pairs' stiffness after the jump.
+const BEFORE: SdofStep = SdofStep {
+    m: 1.7,
+    k: 3.6e8,
+    f0: 1.0e4,
+};
 const K2: f64 = 6.3e8;
-const F0: f64 = 1.0e4;
 
-/// Exact z(t): f0/k1 (1 - cos w1 t) up to t_s, then about f0/k2 with the state at t_s.
+/// Exact z(t): the step response on k1 up to t_s, then about f0/k2 with the state at t_s.
 fn exact(t: f64, t_s: f64) -> f64 {
-    let (w1, w2) = ((K1 / M).sqrt(), (K2 / M).sqrt());
+    let SdofStep { m, k, f0 } = BEFORE;
     if t <= t_s {
-        return F0 / K1 * (1.0 - (w1 * t).cos());
+        return BEFORE.exact(t);
     }
-    let (z, v) = (
-        F0 / K1 * (1.0 - (w1 * t_s).cos()),
-        F0 / K1 * w1 * (w1 * t_s).sin(),
-    );
+    let (w1, w2) = (BEFORE.omega(), (K2 / m).sqrt());
+    let (z, v) = (BEFORE.exact(t_s), f0 / k * w1 * (w1 * t_s).sin());
     let x = t - t_s;
-    F0 / K2 + (z - F0 / K2) * (w2 * x).cos() + v / w2 * (w2 * x).sin()
+    f0 / K2 + (z - f0 / K2) * (w2 * x).cos() + v / w2 * (w2 * x).sin()
 }
 
 /// |z - exact| at the end of 3 T1 (T1 the period on k1) in steps of T1 / `per_period`,
@@ -74,22 +76,16 @@ fn exact(t: f64, t_s: f64) -> f64 {
 /// stepping's error, (jump) x (offset from the step's middle), is the same multiple of the
 /// step).
 fn error(per_period: usize, locate: bool) -> f64 {
-    let mut plant = Plant {
-        m: [1.0, 1.0, M, 1.0, 1.0, 1.0],
-        c: [0.0; NDOF],
-        k: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
-        f_ext: [0.0, 0.0, F0, 0.0, 0.0, 0.0],
-        a: [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
-    };
-    let dt = 2.0 * std::f64::consts::PI / (K1 / M).sqrt() / per_period as f64;
+    let mut plant = BEFORE.plant();
+    let dt = BEFORE.period() / per_period as f64;
     let t_s = ((1.37 * per_period as f64).floor() + 0.25) * dt;
     let mut nm = Newmark::new(&plant, dt);
     nm.locate_contact_changes = locate;
     let mut law = Switched {
-        k1: K1,
+        k1: BEFORE.k,
         k2: K2,
         t_switch_s: t_s,
-        k: K1,
+        k: BEFORE.k,
     };
     let mut st = State {
         t: 0.0,
@@ -102,7 +98,7 @@ fn error(per_period: usize, locate: bool) -> f64 {
         nm.step_located(&mut plant, &mut law, &mut st, &mut |_, _| {})
             .unwrap();
     }
-    (st.q[2] - exact(st.t, t_s)).abs() / (F0 / K2)
+    (st.q[2] - exact(st.t, t_s)).abs() / (BEFORE.f0 / K2)
 }
 
 #[test]

@@ -405,7 +405,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
     fn prepare(&mut self, t_s: f64) -> Result<(), ContactError> {
         let theta = match &mut self.profile {
             None => {
-                let theta = self.theta0_rad + self.omega_pinion_rad_s * t_s;
+                let theta = self.theta_at(t_s);
                 self.clock = [theta, self.omega_pinion_rad_s, 0.0];
                 theta
             }
@@ -514,7 +514,7 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         if u1.partial_cmp(&u0) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
-        let exit = ((p.s_end_m - p.s_start_m) / p.base_pitch_m).fract();
+        let exit = p.contact_ratio().fract();
         // the next entry (integer u) and exit (integer + exit) above u0
         let entry = u0.floor() + 1.0;
         let mut leave = u0.floor() + exit;
