@@ -4,7 +4,7 @@
 //! signal the step oversamples), the noise has the requested SNR, the seed reproduces it, and
 //! bad values are refused naming the option.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use tribogear::io::h5::H5Reader;

@@ -3,7 +3,7 @@
 
 use assert_cmd::Command;
 
-mod common;
+use crate::common;
 
 fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&common::run(args)).unwrap()

@@ -2,7 +2,7 @@
 //! verify report, simulate writes its outputs and JSON, and the models are ordered as in the
 //! paper (TDC's film lowers the DTE against DDC).
 
-mod common;
+use crate::common;
 use assert_cmd::Command;
 use common::{run, TINY};
 use std::path::Path;

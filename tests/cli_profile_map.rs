@@ -3,7 +3,7 @@
 //! src/cli/maps.rs `load_or_build_map`); with `maps.clamp` a torque above the map is a warning
 //! and the run goes on.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use std::time::Instant;

@@ -2,7 +2,7 @@
 //! folder holds the report, the data and every figure; the check's JSON and HDF5 carry what
 //! the issue names.
 
-mod common;
+use crate::common;
 use common::{run, TINY};
 
 fn png_ok(p: &std::path::Path) {

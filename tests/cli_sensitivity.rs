@@ -2,7 +2,7 @@
 //! (`{"assumptions": [{"name", "values", "findings": {finding: [bool per value]}}]}`), a finding
 //! that must move with the assumption, and the written files.
 
-mod common;
+use crate::common;
 use common::{run, TINY};
 
 #[test]

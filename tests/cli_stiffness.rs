@@ -1,7 +1,7 @@
 //! The real binary: `tribogear stiffness` on the built-in defaults, CSV and JSON outputs,
 //! and a clear error for a broken config.
 
-mod common;
+use crate::common;
 use assert_cmd::Command;
 use common::run;
 

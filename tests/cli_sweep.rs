@@ -1,7 +1,7 @@
 //! `tribogear sweep`: rows equal separate `simulate` runs, and shards merged equal the
 //! single run's table.
 
-mod common;
+use crate::common;
 use assert_cmd::Command;
 use common::{run, TINY};
 

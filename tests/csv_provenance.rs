@@ -8,7 +8,7 @@
 //! checked in tests/cli_reproduce_check.rs (the same writer as `sweep --out`); the dataset
 //! index here, its merge of shards in tests/dataset.rs.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -6,7 +6,7 @@
 //! index, shards merge to the single-machine dataset, and bad specs are refused naming the
 //! key before anything runs.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};

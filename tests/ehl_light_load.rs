@@ -8,7 +8,7 @@
 //! piezoviscous and compressible; at these loads the pressure (a few MPa) leaves all three
 //! negligible, so it must meet Martin's film to within a few per cent.
 
-mod common;
+use crate::common;
 use common::run;
 
 fn film(args: &[&str]) -> (f64, f64, f64, f64) {

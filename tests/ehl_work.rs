@@ -3,7 +3,7 @@
 //! dry solve. A change in solver effort (preconditioner, tolerances, continuation) fails
 //! here with both counts, even when every accuracy test still passes.
 
-mod common;
+use crate::common;
 use common::ehl::{assert_work, steady, transient, Work};
 use tribogear::ehl::samples::{gear_contact, pitch_contact};
 use tribogear::ehl::*;

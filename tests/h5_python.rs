@@ -12,7 +12,7 @@ use std::process::Command;
 use serde_json::json;
 use tribogear::io::h5::{H5Reader, H5Writer};
 
-mod common;
+use crate::common;
 use common::python::{modules_available, python};
 
 /// True if python3 + h5py can be used; otherwise skip (or fail when required).

@@ -8,7 +8,7 @@
 //! `TRIBOGEAR_REQUIRE_H5PY=1` (CI sets it), in which case it fails. `TRIBOGEAR_PYTHON`
 //! overrides the interpreter.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

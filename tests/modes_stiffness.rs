@@ -7,7 +7,7 @@
 //! 1/k_c = dh0/dF from `MapLookup::sample`) at the single-contact load T_p / r_bp; f_m =
 //! Z_p n_p / 60 = 42 x 2400 / 60 = 1680 Hz (paper section 4).
 
-mod common;
+use crate::common;
 use common::{run, TINY};
 use tribogear::config::{Config, ContactModel};
 use tribogear::dynamics::case::static_mesh_stiffness;

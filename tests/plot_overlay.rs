@@ -2,7 +2,7 @@
 //! a simulate output): a synthetic one through the library and the CLI, and a real
 //! `tribogear check` output on the tiny configuration.
 
-mod common;
+use crate::common;
 use common::{run, TINY};
 use tribogear::io::h5::H5Writer;
 use tribogear::plot::{self, figures, SimRecord};

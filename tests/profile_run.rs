@@ -4,7 +4,7 @@
 //! angular acceleration alpha costs the pinion J_p alpha of its torque, so the mean mesh force
 //! is (T_p - J_p alpha) / r_bp (eq. 1a with the inertial term of the prescribed rotation).
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 use tribogear::config::{Config, ContactModel};

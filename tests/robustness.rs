@@ -2,7 +2,7 @@
 //! message naming what is wrong; inputs are never overwritten; interrupted builds keep their
 //! work. Fault injection on the tiny configuration's map, edited in memory or on disk.
 
-mod common;
+use crate::common;
 use assert_cmd::Command;
 use common::{run, TINY};
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! Shared by the command-line tests (each test crate uses part of it).
+//! Shared by the command-line tests (each test module of tests/suite.rs uses part of it).
 #![allow(dead_code)]
 
 pub mod ehl;
