@@ -225,3 +225,33 @@ fn back_side_contact_pushes_back() {
     assert!(min_force < -1e3, "back-side impact force {min_force}");
     assert!(rebounded);
 }
+
+/// The paper case (Hertz contact, which needs no map) at 576 steps per mesh: its tooth
+/// entries fall 1.0e-6 of a step before a step's end, where the split step
+/// (src/dynamics/newmark.rs, `step_located`) leaves a last part that short. Newmark solved
+/// for q, not its increment, multiplied q's round-off by 1e12 in that part's acceleration:
+/// the DTE was kicked by 2 um, the pair rattled on its back flanks for revolutions and the
+/// DTE RMS came out 10x too large or more (60.5 um here, 0.126 mm from `simulate --model
+/// hertz`, against 6.20 um; 896 steps per mesh likewise).
+/// Reference: the neighbouring resolutions 512 and 640 steps per mesh, whose events fall
+/// nowhere near a step's end; the DTE RMS moves by 0.05 % between them (README "Time
+/// step"), so 576 must lie within 0.2 % of both.
+#[test]
+fn a_resolution_with_events_at_step_ends_converges_like_its_neighbours() {
+    use tribogear::config::ContactModel;
+    let rms = |n: usize| {
+        let mut cfg = Config::paper();
+        cfg.simulation.model = ContactModel::Hertz;
+        cfg.simulation.steps_per_mesh = n;
+        let sim = tribogear::dynamics::case::simulate(&cfg, None, |_, _| {}).unwrap();
+        Indicators::of(&sim.record.dte).rms
+    };
+    let (lo, mid, hi) = (rms(512), rms(576), rms(640));
+    eprintln!("DTE RMS at 512 / 576 / 640 steps per mesh: {lo:e} / {mid:e} / {hi:e}");
+    for other in [lo, hi] {
+        assert!(
+            (mid / other - 1.0).abs() < 2e-3,
+            "{lo:e} / {mid:e} / {hi:e}"
+        );
+    }
+}

@@ -18,12 +18,14 @@ use tribogear::dynamics::samples::SdofStep;
 use tribogear::dynamics::{ContactError, MeshEvaluation, MeshLaw, Newmark, State, NDOF};
 use tribogear::geometry::GearPair;
 
-/// A spring k1 that becomes k2 at `t_switch_s`, along z_p (the others pinned).
+/// A spring k1 that becomes k2 at `t_switch_s`, along z_p (the others pinned), unstretched
+/// at z_p = `offset_m`.
 struct Switched {
     k1: f64,
     k2: f64,
     t_switch_s: f64,
     k: f64,
+    offset_m: f64,
 }
 
 impl MeshLaw for Switched {
@@ -40,7 +42,7 @@ impl MeshLaw for Switched {
     }
     fn evaluate(&mut self, eps: f64, _eps_dot: f64) -> Result<MeshEvaluation, ContactError> {
         let mut ev = MeshEvaluation::NONE;
-        ev.mesh_force_n = self.k * eps;
+        ev.mesh_force_n = self.k * (eps - self.offset_m);
         ev.d_force_d_eps = self.k;
         Ok(ev)
     }
@@ -86,6 +88,7 @@ fn error(per_period: usize, locate: bool) -> f64 {
         k2: K2,
         t_switch_s: t_s,
         k: BEFORE.k,
+        offset_m: 0.0,
     };
     let mut st = State {
         t: 0.0,
@@ -113,6 +116,68 @@ fn a_step_split_at_a_stiffness_jump_is_second_order() {
     // the old stepping: first order, and the larger error from 128 steps per period on
     assert!((0.7..1.3).contains(&order(&plain[1..])), "plain: {plain:?}");
     assert!(plain[1] > 2.0 * located[1] && plain[2] > 4.0 * located[2]);
+}
+
+/// A jump just before a step's end leaves a short last part. Newmark solved for q recovered
+/// that part's acceleration as 4 (q - q_hat) / h^2 and multiplied the round-off of q by
+/// 1 / h^2: the paper case at 576 steps per mesh, a jump 1.0e-6 of a step before its end,
+/// was kicked by 2 um and rattled on the back flanks for four revolutions (README "Time
+/// step"). Here the spring is unstretched at z_p = 1 m, as the gear rotations drift far from
+/// zero with their rigid-body mode, so that q's round-off (1e-16 m) is not negligible
+/// against 1 / h^2. Reference: after every step the acceleration the integrator carries
+/// satisfies the equation of motion m a = f0 - k (z - 1 m) (to 1e-8 of f0 / m), and the
+/// response matches the closed form as well as a jump in the middle of a step does.
+/// Mutation: the step solved for q instead of its increment (the old `Newmark::step`)
+/// fails both (3e3 and 80x the error at eta = 2e-6).
+#[test]
+fn a_jump_just_before_a_step_end_gives_no_kick() {
+    let per_period = 128;
+    let offset = 1.0;
+    let run = |eta: f64| {
+        let mut plant = BEFORE.plant();
+        let dt = BEFORE.period() / per_period as f64;
+        // the jump a fraction eta of a step before the end of the step nearest 1.37 T1
+        let t_s = ((1.37 * per_period as f64).floor() + 1.0 - eta) * dt;
+        let nm = Newmark::new(&plant, dt);
+        let mut law = Switched {
+            k1: BEFORE.k,
+            k2: K2,
+            t_switch_s: t_s,
+            k: BEFORE.k,
+            offset_m: offset,
+        };
+        let mut st = State {
+            t: 0.0,
+            q: [0.0, 0.0, offset, 0.0, 0.0, 0.0],
+            v: [0.0; NDOF],
+            a: [0.0; NDOF],
+        };
+        nm.initial_acceleration(&plant, &mut law, &mut st).unwrap();
+        let mut worst: f64 = 0.0;
+        for _ in 0..3 * per_period {
+            nm.step_located(&mut plant, &mut law, &mut st, &mut |_, _| {})
+                .unwrap();
+            let f = BEFORE.f0 - law.k * (st.q[2] - offset);
+            worst = worst.max((st.a[2] - f / BEFORE.m).abs() / (BEFORE.f0 / BEFORE.m));
+        }
+        let err = (st.q[2] - offset - exact(st.t, t_s)).abs() / (BEFORE.f0 / K2);
+        (worst, err)
+    };
+    let (_, mid) = run(0.5);
+    for eta in [2e-6, 1e-5, 1e-4, 1e-3, 5e-3, 2e-2] {
+        let (eom, err) = run(eta);
+        eprintln!(
+            "eta {eta:e}: equation of motion {eom:.1e}, response error {err:.2e} (mid {mid:.2e})"
+        );
+        assert!(
+            eom < 1e-8,
+            "eta {eta:e}: acceleration off its equation by {eom:e}"
+        );
+        assert!(
+            err < 2.0 * mid,
+            "eta {eta:e}: error {err:e} against {mid:e}"
+        );
+    }
 }
 
 /// A pair law that carries no load: only the mesh's clock is exercised.

@@ -112,6 +112,18 @@ pub struct Newmark {
 /// Safety factor of the linear acceptance on its Taylor-remainder estimate.
 const LINEAR_SAFETY: f64 = 8.0;
 
+/// Move `state` to `t_s` on its own acceleration (q += h v + h^2 a / 2, v += h a): across
+/// the 2e-9 of a step that a split step leaves out around the jump, and a part of at most
+/// 1e-6 of a step before it.
+fn drift(state: &mut State, t_s: f64) {
+    let h = t_s - state.t;
+    for i in 0..NDOF {
+        state.q[i] += h * state.v[i] + 0.5 * h * h * state.a[i];
+        state.v[i] += h * state.a[i];
+    }
+    state.t = t_s;
+}
+
 #[inline]
 fn dot(a: &[f64; NDOF], b: &[f64; NDOF]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
@@ -203,9 +215,10 @@ impl Newmark {
         state: &mut State,
         set_time: &mut dyn FnMut(&mut Plant, f64),
     ) -> Result<StepOutput, DynamicsError> {
-        let (t0, t_end) = (state.t, state.t + self.dt);
+        let t_end = state.t + self.dt;
         // a jump closer than this to a step's end is taken at that end
         let near = 1e-6 * self.dt;
+        let mut split = false;
         let mut extra = 0;
         while let Some(t_e) = self
             .locate_contact_changes
@@ -215,6 +228,7 @@ impl Newmark {
             if t_e >= t_end - near {
                 break;
             }
+            split = true;
             // up to just before the jump (the old pairs), then restart just after it
             let (before, after) = (t_e - 1e-9 * self.dt, t_e + 1e-9 * self.dt);
             if before > state.t + near {
@@ -224,13 +238,13 @@ impl Newmark {
                     .step(plant, law, state)?;
                 extra += out.iterations;
             }
-            state.t = after;
+            drift(state, after);
             set_time(plant, after);
             self.initial_acceleration(plant, law, state)?;
             extra += 1;
         }
         set_time(plant, t_end);
-        if state.t == t0 {
+        if !split {
             return self.step(plant, law, state);
         }
         let mut out = self
@@ -243,11 +257,17 @@ impl Newmark {
 
     /// Advance `state` by one step. The mesh law is prepared for the new time first.
     ///
-    /// Step equation (Newmark): D q = r - a Phi(eps) + sum_j b_j F_f,j(eps), where
-    /// D = K + M/(beta dt^2) + gamma C/(beta dt) (diagonal), r collects the known terms,
-    /// Phi is the mesh normal force and F_f,j the friction forces (functions of eps only,
-    /// given the predictor). With g = D^{-1} x: eps = a.g(r) - (a.D^-1 a) Phi(eps) +
-    /// sum_j (a.D^-1 b_j) F_f,j(eps), a scalar equation solved by Newton.
+    /// Step equation (Newmark) for the increment dq = q - q_hat over the predictor:
+    /// D dq = r - a Phi(eps) + sum_j b_j F_f,j(eps), where D = K + M/(beta dt^2) +
+    /// gamma C/(beta dt) (diagonal), r = f_ext - K q_hat - C v_hat, Phi is the mesh normal
+    /// force and F_f,j the friction forces (functions of eps only, given the predictor).
+    /// With g = D^{-1} x: eps = a.q_hat + a.g(r) - (a.D^-1 a) Phi(eps) +
+    /// sum_j (a.D^-1 b_j) F_f,j(eps), a scalar equation solved by Newton. Solving for the
+    /// increment, not q itself, keeps q's round-off (1e-16 |q|, and the rotations drift
+    /// without bound with their rigid-body mode) out of a = dq / (beta dt^2): solved for q,
+    /// a part 1e-6 of a step long (`step_located` before a jump near the step's end) came
+    /// back with that round-off times 1e12 in its acceleration, which kicked the paper case
+    /// at 576 steps per mesh by 2 um onto the back flanks (README "Time step").
     pub fn step<L: MeshLaw>(
         &self,
         plant: &Plant,
@@ -258,25 +278,25 @@ impl Newmark {
         let t_new = state.t + dt;
         let c0 = 1.0 / (BETA * dt * dt);
         let c1 = GAMMA / (BETA * dt);
-        // Predictors: q_hat, v_hat such that a_{n+1} = c0 (q - q_hat), v_{n+1} = v_hat + c1 (q - q_hat).
+        // Predictors: q_hat, v_hat such that, with the increment dq = q - q_hat,
+        // a_{n+1} = c0 dq and v_{n+1} = v_hat + c1 dq.
         let mut q_hat = [0.0; NDOF];
         let mut v_hat = [0.0; NDOF];
         let mut r = [0.0; NDOF];
         for i in 0..NDOF {
             q_hat[i] = state.q[i] + dt * state.v[i] + dt * dt * (0.5 - BETA) * state.a[i];
             v_hat[i] = state.v[i] + dt * (1.0 - GAMMA) * state.a[i];
-            // D q = f_ext + M c0 q_hat + C (c1 q_hat - v_hat) + (nonlinear terms)
-            r[i] = plant.f_ext[i]
-                + plant.m[i] * c0 * q_hat[i]
-                + plant.c[i] * (c1 * q_hat[i] - v_hat[i]);
+            // D dq = f_ext - K q_hat - C v_hat + (nonlinear terms)
+            r[i] = plant.f_ext[i] - plant.k[i] * q_hat[i] - plant.c[i] * v_hat[i];
         }
         law.prepare(t_new).map_err(|cause| DynamicsError::Contact {
             time_s: t_new,
             cause,
         })?;
         let a = &plant.a;
-        // eps_free = a . D^-1 r (a . D^-1 a is a constant of the plant)
-        let mut eps_free = 0.0;
+        let eps_hat = dot(a, &q_hat);
+        // eps_free = a . q_hat + a . D^-1 r (a . D^-1 a is a constant of the plant)
+        let mut eps_free = eps_hat;
         for i in 0..NDOF {
             eps_free += a[i] * (self.d_inv[i] * r[i]);
         }
@@ -291,7 +311,6 @@ impl Newmark {
             }
         };
         let (a_db1, a_db2) = (a_db(arms[0]), a_db(arms[1]));
-        let eps_hat = dot(a, &q_hat);
         let epsdot_hat = dot(a, &v_hat);
         // Newton on R(eps) = eps - eps_free + a_da Phi - a_db1 Ff1 - a_db2 Ff2 = 0, safeguarded
         // by bisection: R is piecewise smooth (the backlash kinks of eq. 2, pairs entering),
@@ -366,14 +385,14 @@ impl Newmark {
                 });
             }
         };
-        // Recover q from the converged forces.
+        // Recover the increment from the converged forces.
         let b = plant.friction_directions(law);
         let f = plant.generalized_force(&ev, &b);
         for i in 0..NDOF {
-            let q = self.d_inv[i] * (r[i] + f[i]);
-            state.a[i] = c0 * (q - q_hat[i]);
-            state.v[i] = v_hat[i] + c1 * (q - q_hat[i]);
-            state.q[i] = q;
+            let dq = self.d_inv[i] * (r[i] + f[i]);
+            state.a[i] = c0 * dq;
+            state.v[i] = v_hat[i] + c1 * dq;
+            state.q[i] = q_hat[i] + dq;
         }
         state.t = t_new;
         if !state.q.iter().all(|x| x.is_finite()) {
