@@ -226,6 +226,16 @@ fn back_side_contact_pushes_back() {
     assert!(rebounded);
 }
 
+/// DTE RMS (m) of the paper case run with the Hertz contact (no map needed) at
+/// `steps_per_mesh`.
+fn paper_hertz_dte_rms(steps_per_mesh: usize) -> f64 {
+    let mut cfg = Config::paper();
+    cfg.simulation.model = tribogear::config::ContactModel::Hertz;
+    cfg.simulation.steps_per_mesh = steps_per_mesh;
+    let sim = tribogear::dynamics::case::simulate(&cfg, None, |_, _| {}).unwrap();
+    Indicators::of(&sim.record.dte).rms
+}
+
 /// The paper case (Hertz contact, which needs no map) at 576 steps per mesh: its tooth
 /// entries fall 1.0e-6 of a step before a step's end, where the split step
 /// (src/dynamics/newmark.rs, `step_located`) leaves a last part that short. Newmark solved
@@ -238,14 +248,7 @@ fn back_side_contact_pushes_back() {
 /// step"), so 576 must lie within 0.2 % of both.
 #[test]
 fn a_resolution_with_events_at_step_ends_converges_like_its_neighbours() {
-    use tribogear::config::ContactModel;
-    let rms = |n: usize| {
-        let mut cfg = Config::paper();
-        cfg.simulation.model = ContactModel::Hertz;
-        cfg.simulation.steps_per_mesh = n;
-        let sim = tribogear::dynamics::case::simulate(&cfg, None, |_, _| {}).unwrap();
-        Indicators::of(&sim.record.dte).rms
-    };
+    let rms = paper_hertz_dte_rms;
     let (lo, mid, hi) = (rms(512), rms(576), rms(640));
     eprintln!("DTE RMS at 512 / 576 / 640 steps per mesh: {lo:e} / {mid:e} / {hi:e}");
     for other in [lo, hi] {
@@ -254,4 +257,20 @@ fn a_resolution_with_events_at_step_ends_converges_like_its_neighbours() {
             "{lo:e} / {mid:e} / {hi:e}"
         );
     }
+}
+
+/// The paper case (Hertz contact) converges at Newmark's second order in the step: the DTE
+/// RMS's differences between 128, 256 and 512 steps per mesh shrink 4x per halving.
+/// Reference: the trapezoidal rule's order with every clock-located jump (entries, exits,
+/// the friction's reversal at the pitch point) split out (src/dynamics/newmark.rs,
+/// `step_located`). Before the jumps at a step's very end were split too (the paper case's
+/// entries fall on the step grid, up to the summed time's round-off), the differences gave
+/// order 0.9: 0.25 % then 0.13 %.
+#[test]
+fn the_paper_case_converges_at_second_order_in_the_step() {
+    let rms = paper_hertz_dte_rms;
+    let (a, b, c) = (rms(128), rms(256), rms(512));
+    let order = ((a - b) / (b - c)).log2();
+    eprintln!("DTE RMS at 128 / 256 / 512 steps per mesh: {a:e} / {b:e} / {c:e}, order {order:.2}");
+    assert!((1.7..2.3).contains(&order), "order {order}");
 }

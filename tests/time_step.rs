@@ -1,16 +1,19 @@
 //! Steps across a change of the pairs in contact (src/dynamics/newmark.rs,
 //! `Newmark::step_located`; src/dynamics/mesh.rs, `contact_change_s`). When a tooth pair
-//! enters or leaves the path of contact the mesh stiffness jumps at a time of the clock;
-//! a Newmark step across the jump is first order in the step, a step split there keeps
-//! Newmark's second order.
+//! enters or leaves the path of contact the mesh stiffness jumps at a time of the clock,
+//! and when a pair crosses the pitch point its friction force reverses; a Newmark step
+//! across such a jump is first order in the step, a step split there keeps Newmark's
+//! second order, wherever in the step the jump falls (its very end included).
 //!
 //! References: (1) a mass on a spring whose stiffness jumps from k1 to k2 at t_s under a
 //! constant force, in closed form (the free response about the static deflection before the
 //! jump, continued with the state at t_s after it); (2) the pair geometry itself
-//! (`GearPair::pairs_in_contact`): the mesh's change times must be where its answer changes.
-//! Mutations: `locate_contact_changes` off (the old stepping) fails (1); the exit fraction
-//! or the entry taken one pitch late in `contact_change_s` fails (2); the acceleration not
-//! recomputed after the jump fails (1).
+//! (`GearPair::pairs_in_contact`, `GearPair::kinematics`): the mesh's change times must be
+//! where their answers change. Mutations: `locate_contact_changes` off (the old stepping)
+//! fails (1); the exit fraction, the entry taken one pitch late or the pitch crossing left
+//! out in `contact_change_s` fails (2); the acceleration not recomputed after the jump fails
+//! (1); a jump within 1e-6 of a step from its end taken into that step (the old rule) fails
+//! (1) at eta 1e-10 (5.7x the error).
 
 use tribogear::config::Config;
 use tribogear::dynamics::mesh::{GearMesh, PairAt, PairLaw, Surface};
@@ -164,7 +167,9 @@ fn a_jump_just_before_a_step_end_gives_no_kick() {
         (worst, err)
     };
     let (_, mid) = run(0.5);
-    for eta in [2e-6, 1e-5, 1e-4, 1e-3, 5e-3, 2e-2] {
+    // 5e-7 and 1e-10: within 1e-6 of a step from its end, where the step must still be
+    // taken on the old spring up to the jump (a plain step across it errs 4x more here)
+    for eta in [1e-10, 5e-7, 2e-6, 1e-5, 1e-4, 1e-3, 5e-3, 2e-2] {
         let (eom, err) = run(eta);
         eprintln!(
             "eta {eta:e}: equation of motion {eom:.1e}, response error {err:.2e} (mid {mid:.2e})"
@@ -193,36 +198,48 @@ impl PairLaw for Idle {
 }
 
 #[test]
-fn contact_changes_are_where_the_pairs_in_contact_change() {
+fn contact_changes_are_where_the_pairs_in_contact_change_or_cross_the_pitch_point() {
     let cfg = Config::paper();
     let pair = GearPair::from_config(&cfg).unwrap();
     let omega = 2400.0 * std::f64::consts::TAU / 60.0;
     let mut mesh = GearMesh::new(pair.clone(), Idle, omega, 0.0, 0.0, None);
     // three mesh periods, 1/128 of one per interval, the entries (at whole periods from
-    // theta0 = 0) moved off the intervals' ends: every entry and exit is found once, at the
-    // time where the set changes (to 1e-9 of the interval), and no other
+    // theta0 = 0) moved off the intervals' ends: every entry, exit and pitch-point crossing
+    // is found once, at the time where the pairs in contact or the side of the pitch point
+    // a pair is on change (to 1e-9 of the interval), and no other
     let t_mesh = std::f64::consts::TAU / omega / cfg.gear.teeth_pinion as f64;
     let dt = t_mesh / 128.0;
     mesh.theta0_rad = 0.3 * omega * dt;
-    let teeth = |t: f64| {
-        pair.pairs_in_contact(mesh.theta0_rad + omega * t)
-            .map(|p| p.map(|p| p.pinion_tooth))
+    // each pair in contact: its tooth and whether it is past the pitch point (the friction
+    // force's sign, src/dynamics/mesh.rs `slide_sign`, from the sliding speed)
+    let state = |t: f64| {
+        pair.pairs_in_contact(mesh.theta0_rad + omega * t).map(|p| {
+            p.map(|p| {
+                let kin = pair.kinematics(p.s_m, omega);
+                (p.pinion_tooth, kin.u_slide_m_s > 0.0)
+            })
+        })
     };
-    let mut changes = 0;
+    let (mut changes, mut pitch) = (0, 0);
     for i in 0..3 * 128 {
         let (t0, t1) = (i as f64 * dt, (i + 1) as f64 * dt);
         match mesh.contact_change_s(t0, t1) {
             Some(t_e) => {
                 changes += 1;
                 assert!(t0 < t_e && t_e < t1);
-                assert_eq!(teeth(t_e - 1e-9 * dt), teeth(t0), "interval {i}");
-                assert_ne!(teeth(t_e + 1e-9 * dt), teeth(t0), "interval {i}");
+                let (before, after) = (state(t_e - 1e-9 * dt), state(t_e + 1e-9 * dt));
+                assert_eq!(before, state(t0), "interval {i}");
+                assert_ne!(after, before, "interval {i}");
                 // nothing changes between the change and the interval's end
-                assert_eq!(teeth(t_e + 1e-9 * dt), teeth(t1), "interval {i}");
+                assert_eq!(after, state(t1), "interval {i}");
+                let teeth = |x: &[Option<(u32, bool)>; 2]| x.map(|p| p.map(|p| p.0));
+                if teeth(&before) == teeth(&after) {
+                    pitch += 1;
+                }
             }
-            None => assert_eq!(teeth(t1), teeth(t0), "interval {i}"),
+            None => assert_eq!(state(t1), state(t0), "interval {i}"),
         }
     }
-    // an entry and an exit per mesh period
-    assert_eq!(changes, 6);
+    // an entry, an exit and a pitch-point crossing per mesh period
+    assert_eq!((changes, pitch), (9, 3));
 }

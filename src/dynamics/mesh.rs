@@ -491,14 +491,15 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         Ok(())
     }
 
-    /// A pair enters at s_A when the travel r_bp theta passes a whole number of base pitches
-    /// and leaves at s_E when it passes a whole number plus (s_E - s_A) / p_b (the contact
-    /// ratio's fraction): the first such crossing between the angles at `t0_s` and `t1_s`,
-    /// its time interpolated linearly in the angle over the interval (exact at constant
-    /// speed; under a profile its error is second order in the interval). When `t0_s` is the
-    /// latest `prepare`'s time (the time loop's case) the angle at `t1_s` is carried from that
-    /// prepare's angle, speed and acceleration (exact inside a profile segment), else both
-    /// are looked up.
+    /// A pair enters at s_A when the travel r_bp theta passes a whole number of base pitches,
+    /// leaves at s_E when it passes a whole number plus (s_E - s_A) / p_b (the contact
+    /// ratio's fraction), and crosses the pitch point, where its sliding and so its friction
+    /// force reverse, at a whole number plus the fraction of (s_P - s_A) / p_b: the first such
+    /// crossing between the angles at `t0_s` and `t1_s`, its time interpolated linearly in
+    /// the angle over the interval (exact at constant speed; under a profile its error is
+    /// second order in the interval). When `t0_s` is the latest `prepare`'s time (the time
+    /// loop's case) the angle at `t1_s` is carried from that prepare's angle, speed and
+    /// acceleration (exact inside a profile segment), else both are looked up.
     fn contact_change_s(&self, t0_s: f64, t1_s: f64) -> Option<f64> {
         let p = &self.pair;
         let per_rad = p.pinion.base_m / p.base_pitch_m;
@@ -514,14 +515,19 @@ impl<P: PairLaw> MeshLaw for GearMesh<P> {
         if u1.partial_cmp(&u0) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
-        let exit = p.contact_ratio().fract();
-        // the next entry (integer u) and exit (integer + exit) above u0
-        let entry = u0.floor() + 1.0;
-        let mut leave = u0.floor() + exit;
-        if leave <= u0 {
-            leave += 1.0;
+        // the next travel above u0 (in base pitches) whose fraction is `f`
+        let next = |f: f64| {
+            let u = u0.floor() + f;
+            if u <= u0 {
+                u + 1.0
+            } else {
+                u
+            }
+        };
+        let mut u = next(0.0).min(next(p.contact_ratio().fract()));
+        if p.s_pitch_m > p.s_start_m && p.s_pitch_m < p.s_end_m {
+            u = u.min(next(((p.s_pitch_m - p.s_start_m) / p.base_pitch_m).fract()));
         }
-        let u = entry.min(leave);
         (u < u1).then(|| t0_s + (u - u0) / (u1 - u0) * (t1_s - t0_s))
     }
 

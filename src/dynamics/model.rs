@@ -131,8 +131,9 @@ pub trait MeshLaw {
     /// Forces at deflection `eps_m` and its rate `eps_dot_m_s`.
     fn evaluate(&mut self, eps_m: f64, eps_dot_m_s: f64) -> Result<MeshEvaluation, ContactError>;
     /// The first time in (`t0_s`, `t1_s`) at which the set of tooth pairs in contact changes
-    /// (a pair enters or leaves the path of contact), if any: where the mesh force jumps with
-    /// the clock, so that the integrator can end a sub-step there (see
+    /// (a pair enters or leaves the path of contact) or a pair's friction reverses (its
+    /// sliding changes sign at the pitch point), if any: where the mesh or friction force
+    /// jumps with the clock, so that the integrator can end a sub-step there (see
     /// [`crate::dynamics::Newmark::step_located`]). None by default.
     fn contact_change_s(&self, _t0_s: f64, _t1_s: f64) -> Option<f64> {
         None

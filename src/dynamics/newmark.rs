@@ -113,8 +113,8 @@ pub struct Newmark {
 const LINEAR_SAFETY: f64 = 8.0;
 
 /// Move `state` to `t_s` on its own acceleration (q += h v + h^2 a / 2, v += h a): across
-/// the 2e-9 of a step that a split step leaves out around the jump, and a part of at most
-/// 1e-6 of a step before it.
+/// the 2e-9 of a step that a split step leaves out around a jump, and the parts of at most
+/// 1e-6 of a step before and after it.
 fn drift(state: &mut State, t_s: f64) {
     let h = t_s - state.t;
     for i in 0..NDOF {
@@ -197,15 +197,22 @@ impl Newmark {
         }
     }
 
-    /// [`Newmark::step`] with the step split where the set of pairs in contact changes
-    /// ([`MeshLaw::contact_change_s`]), when `locate_contact_changes` is set. A pair entering
-    /// or leaving makes the mesh force jump at a time of the clock; a step across it averages
-    /// the accelerations on both sides as if the jump were at the step's middle, an impulse
-    /// error of (jump) x (offset) that recurs at the same phase in every mesh cycle: first
-    /// order in the step (the paper case's DTE p2p 1.6 % high at 128 steps per mesh, README
-    /// "Time step"). Split there, each part is a plain Newmark step and the acceleration
-    /// after the jump comes from the equations of motion with the new pairs (q and v are
-    /// continuous), so the run stays second order. `set_time(plant, t)` is called before
+    /// [`Newmark::step`] with the step split where the set of pairs in contact changes or a
+    /// pair's friction reverses ([`MeshLaw::contact_change_s`]), when
+    /// `locate_contact_changes` is set. A pair entering or leaving makes the mesh force jump
+    /// at a time of the clock; a step across it averages the accelerations on both sides as
+    /// if the jump were at the step's middle, an impulse error of (jump) x (offset) that
+    /// recurs at the same phase in every mesh cycle: first order in the step (the paper
+    /// case's DTE p2p 1.6 % high at 128 steps per mesh, README "Time step"). Split there,
+    /// each part is a plain Newmark step on the pairs before the jump, and the acceleration
+    /// after it comes from the equations of motion with the new pairs (q and v are
+    /// continuous), so the run stays second order. A part shorter than 1e-6 of the step is
+    /// crossed on the state's own acceleration ([`drift`]) instead. That holds for a jump at
+    /// the step's very end too: at constant speed from theta0 = 0 the entries fall on the
+    /// step grid, up to the round-off of the summed time (1e-6 of a step after 1e5 steps),
+    /// and must still be stepped on the old pairs up to the jump, not taken into a step that
+    /// evaluates the new pairs at its end (which is the plain step's middle-of-step error
+    /// again, on whichever side the round-off fell). `set_time(plant, t)` is called before
     /// every part with the time the part ends at (a profile's drive sets its torques there).
     /// The state after the step is at t + dt, as without a split.
     pub fn step_located<L: MeshLaw>(
@@ -216,21 +223,19 @@ impl Newmark {
         set_time: &mut dyn FnMut(&mut Plant, f64),
     ) -> Result<StepOutput, DynamicsError> {
         let t_end = state.t + self.dt;
-        // a jump closer than this to a step's end is taken at that end
+        // parts shorter than this are drifted, not stepped
         let near = 1e-6 * self.dt;
         let mut split = false;
         let mut extra = 0;
+        let mut mesh = None;
         while let Some(t_e) = self
             .locate_contact_changes
             .then(|| law.contact_change_s(state.t, t_end))
             .flatten()
         {
-            if t_e >= t_end - near {
-                break;
-            }
             split = true;
             // up to just before the jump (the old pairs), then restart just after it
-            let (before, after) = (t_e - 1e-9 * self.dt, t_e + 1e-9 * self.dt);
+            let (before, after) = (t_e - 1e-9 * self.dt, (t_e + 1e-9 * self.dt).min(t_end));
             if before > state.t + near {
                 set_time(plant, before);
                 let out = self
@@ -240,19 +245,40 @@ impl Newmark {
             }
             drift(state, after);
             set_time(plant, after);
-            self.initial_acceleration(plant, law, state)?;
+            mesh = Some(self.initial_acceleration(plant, law, state)?);
             extra += 1;
+            if after >= t_end {
+                break;
+            }
         }
         set_time(plant, t_end);
         if !split {
             return self.step(plant, law, state);
         }
-        let mut out = self
-            .with_step(plant, t_end - state.t)
-            .step(plant, law, state)?;
+        if t_end - state.t > near {
+            let mut out = self
+                .with_step(plant, t_end - state.t)
+                .step(plant, law, state)?;
+            state.t = t_end;
+            out.iterations += extra;
+            return Ok(out);
+        }
+        // the jump within `near` of the end: the rest drifted, the end's state (and mesh)
+        // from the equations of motion with the new pairs
+        if state.t < t_end {
+            drift(state, t_end);
+            mesh = Some(self.initial_acceleration(plant, law, state)?);
+            extra += 1;
+        }
+        let mesh = mesh.expect("a split step evaluates the mesh after its jump");
+        let b = plant.friction_directions(law);
         state.t = t_end;
-        out.iterations += extra;
-        Ok(out)
+        Ok(StepOutput {
+            eps_d: dot(&plant.a, &state.q),
+            generalized_force: plant.generalized_force(&mesh, &b),
+            mesh,
+            iterations: extra,
+        })
     }
 
     /// Advance `state` by one step. The mesh law is prepared for the new time first.
