@@ -347,8 +347,9 @@ fn the_envelope_config_covers_its_speeds_with_onset_films_below_the_backlash() {
 
 /// Step cost with varying speed, for instruction counts under callgrind (repeatable, unlike
 /// wall time on a shared machine): `STEP_COST_MODE=node|off|vary STEP_COST_STEPS=N valgrind
-/// --tool=callgrind target/release/deps/maps_speed-* --ignored --exact step_cost_probe`; the
-/// per-step cost is the count difference between N and 0 steps over N. The paper map's data
+/// --tool=callgrind target/release/deps/suite-* --ignored --exact
+/// maps_speed::step_cost_probe`; the per-step cost is the count difference between N and 0
+/// steps over N. The paper map's data
 /// copied to four speed nodes (the cost does not depend on the values), the paper case's step.
 #[test]
 #[ignore]
@@ -507,7 +508,8 @@ fn a_law_with_a_speed_history_equals_a_fresh_law_bit_for_bit() {
 
 /// Instruction counts of the revolutions of benches/dynamics.rs, for callgrind:
 /// `REV_COST_MODE=constant|run-up|slow-run-up|off-node REV_COST_RUNS=N valgrind
-/// --tool=callgrind target/release/deps/maps_speed-* --ignored --exact revolution_cost_probe`;
+/// --tool=callgrind target/release/deps/suite-* --ignored --exact
+/// maps_speed::revolution_cost_probe`;
 /// the cost of a revolution is the count difference between N and 0 runs over N. `constant`:
 /// the TDC revolution on the one-speed paper map, 5376 steps; the others on the paper map's
 /// data copied to four speed nodes: `run-up` 2450 -> 2850 rpm in one revolution (5782 steps),
