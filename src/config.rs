@@ -453,10 +453,11 @@ impl Check<'_> {
 }
 
 /// Fewest Newmark steps per mesh period `simulation.steps_per_mesh` accepts. The DTE converges
-/// slowly in the step (the mesh stiffness jumps at every pair change): measured on the tiny
-/// case (`configs/tiny.toml`: TDC, 70 % crack, 2400 rpm, 1 revolution recorded), DTE RMS
-/// against 256 steps per mesh: 32 steps -10.6 %, 48 -5.4 %, 64 -3.6 %, 128 -0.9 % (the paper
-/// case runs 128); the report of 1 step per mesh: 7.8 um instead of 11.3 um.
+/// at second order in the step (the steps are split at every jump, README "Time step"), but
+/// from a coarse start: measured on the tiny case (`configs/tiny.toml`: TDC, 70 % crack,
+/// 2400 rpm, 1 revolution recorded), DTE RMS against 1024 steps per mesh: 64 steps -3.8 %,
+/// 96 -1.7 %, 128 -0.95 %, 256 -0.23 % (the paper case runs 128: +0.53 %); the report
+/// of 1 step per mesh: 7.8 um instead of 11.3 um.
 pub const MIN_STEPS_PER_MESH: usize = 64;
 
 /// Longest stretch of the TOML parser's message echoed back: a parse error quotes the
