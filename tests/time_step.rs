@@ -75,15 +75,15 @@ fn exact(t: f64, t_s: f64) -> f64 {
     f0 / K2 + (z - f0 / K2) * (w2 * x).cos() + v / w2 * (w2 * x).sin()
 }
 
-/// |z - exact| at the end of 3 T1 (T1 the period on k1) in steps of T1 / `per_period`,
-/// relative to the static deflection f0 / k2, with the jump a quarter of a step into the step
-/// nearest 1.37 T1 (the same place in the step at every resolution, so that the old
-/// stepping's error, (jump) x (offset from the step's middle), is the same multiple of the
-/// step).
-fn error(per_period: usize, locate: bool) -> f64 {
+/// The switched spring, unstretched at z_p = `offset_m`, over 3 T1 (T1 the period on k1) in
+/// steps of T1 / `per_period`, with the jump a fraction `phase` of a step into the step
+/// nearest 1.37 T1. Returns the largest departure of the carried acceleration from the
+/// equation of motion m a = f0 - k (z - offset) over the steps (relative to f0 / m), and
+/// |z - exact| at the end relative to the static deflection f0 / k2.
+fn switched_run(per_period: usize, phase: f64, offset_m: f64, locate: bool) -> (f64, f64) {
     let mut plant = BEFORE.plant();
     let dt = BEFORE.period() / per_period as f64;
-    let t_s = ((1.37 * per_period as f64).floor() + 0.25) * dt;
+    let t_s = ((1.37 * per_period as f64).floor() + phase) * dt;
     let mut nm = Newmark::new(&plant, dt);
     nm.locate_contact_changes = locate;
     let mut law = Switched {
@@ -91,20 +91,31 @@ fn error(per_period: usize, locate: bool) -> f64 {
         k2: K2,
         t_switch_s: t_s,
         k: BEFORE.k,
-        offset_m: 0.0,
+        offset_m,
     };
     let mut st = State {
         t: 0.0,
-        q: [0.0; NDOF],
+        q: [0.0, 0.0, offset_m, 0.0, 0.0, 0.0],
         v: [0.0; NDOF],
         a: [0.0; NDOF],
     };
     nm.initial_acceleration(&plant, &mut law, &mut st).unwrap();
+    let mut worst: f64 = 0.0;
     for _ in 0..3 * per_period {
         nm.step_located(&mut plant, &mut law, &mut st, &mut |_, _| {})
             .unwrap();
+        let f = BEFORE.f0 - law.k * (st.q[2] - offset_m);
+        worst = worst.max((st.a[2] - f / BEFORE.m).abs() / (BEFORE.f0 / BEFORE.m));
     }
-    (st.q[2] - exact(st.t, t_s)).abs() / (BEFORE.f0 / K2)
+    let err = (st.q[2] - offset_m - exact(st.t, t_s)).abs() / (BEFORE.f0 / K2);
+    (worst, err)
+}
+
+/// |z - exact| at the end of [`switched_run`] with the jump a quarter of a step into its step
+/// (the same place in the step at every resolution, so that the old stepping's error,
+/// (jump) x (offset from the step's middle), is the same multiple of the step).
+fn error(per_period: usize, locate: bool) -> f64 {
+    switched_run(per_period, 0.25, 0.0, locate).1
 }
 
 #[test]
@@ -134,38 +145,8 @@ fn a_step_split_at_a_stiffness_jump_is_second_order() {
 /// fails both (3e3 and 80x the error at eta = 2e-6).
 #[test]
 fn a_jump_just_before_a_step_end_gives_no_kick() {
-    let per_period = 128;
-    let offset = 1.0;
-    let run = |eta: f64| {
-        let mut plant = BEFORE.plant();
-        let dt = BEFORE.period() / per_period as f64;
-        // the jump a fraction eta of a step before the end of the step nearest 1.37 T1
-        let t_s = ((1.37 * per_period as f64).floor() + 1.0 - eta) * dt;
-        let nm = Newmark::new(&plant, dt);
-        let mut law = Switched {
-            k1: BEFORE.k,
-            k2: K2,
-            t_switch_s: t_s,
-            k: BEFORE.k,
-            offset_m: offset,
-        };
-        let mut st = State {
-            t: 0.0,
-            q: [0.0, 0.0, offset, 0.0, 0.0, 0.0],
-            v: [0.0; NDOF],
-            a: [0.0; NDOF],
-        };
-        nm.initial_acceleration(&plant, &mut law, &mut st).unwrap();
-        let mut worst: f64 = 0.0;
-        for _ in 0..3 * per_period {
-            nm.step_located(&mut plant, &mut law, &mut st, &mut |_, _| {})
-                .unwrap();
-            let f = BEFORE.f0 - law.k * (st.q[2] - offset);
-            worst = worst.max((st.a[2] - f / BEFORE.m).abs() / (BEFORE.f0 / BEFORE.m));
-        }
-        let err = (st.q[2] - offset - exact(st.t, t_s)).abs() / (BEFORE.f0 / K2);
-        (worst, err)
-    };
+    // the jump a fraction eta of a step before the end of its step
+    let run = |eta: f64| switched_run(128, 1.0 - eta, 1.0, true);
     let (_, mid) = run(0.5);
     // 5e-7 and 1e-10: within 1e-6 of a step from its end, where the step must still be
     // taken on the old spring up to the jump (a plain step across it errs 4x more here)

@@ -103,9 +103,9 @@ pub struct Newmark {
     /// estimated error is below `tol_m / 8`: usually one mesh evaluation per step instead of
     /// two. `false` evaluates at every iterate (the reference the tests compare with).
     pub linear_acceptance: bool,
-    /// End a sub-step where the pairs in contact change ([`Newmark::step_located`]); off,
-    /// every step is one plain step (the check mode compares its two windows so, as its
-    /// coupled window steps plainly).
+    /// End a sub-step where the pairs in contact change or a pair crosses the pitch point
+    /// ([`Newmark::step_located`]); off, every step is one plain step (the check mode
+    /// compares its two windows so, as its coupled window steps plainly).
     pub locate_contact_changes: bool,
 }
 
@@ -162,6 +162,17 @@ impl Newmark {
         law: &mut L,
         state: &mut State,
     ) -> Result<MeshEvaluation, DynamicsError> {
+        Ok(self.accelerate(plant, law, state)?.mesh)
+    }
+
+    /// [`Newmark::initial_acceleration`] with what it evaluated, as a step's output at
+    /// `state.t` (no Newton iterations: `iterations` 0).
+    fn accelerate<L: MeshLaw>(
+        &self,
+        plant: &Plant,
+        law: &mut L,
+        state: &mut State,
+    ) -> Result<StepOutput, DynamicsError> {
         let eps = dot(&plant.a, &state.q);
         let eps_dot = dot(&plant.a, &state.v);
         law.prepare(state.t)
@@ -182,7 +193,12 @@ impl Newmark {
                 (plant.f_ext[i] + f[i] - plant.c[i] * state.v[i] - plant.k[i] * state.q[i])
                     / plant.m[i];
         }
-        Ok(ev)
+        Ok(StepOutput {
+            eps_d: eps,
+            mesh: ev,
+            generalized_force: f,
+            iterations: 0,
+        })
     }
 
     /// This integrator with step `dt` (s) instead: the same plant, tolerances and
@@ -225,15 +241,15 @@ impl Newmark {
         let t_end = state.t + self.dt;
         // parts shorter than this are drifted, not stepped
         let near = 1e-6 * self.dt;
-        let mut split = false;
+        // mesh evaluations and Newton iterations of the parts before the last one
         let mut extra = 0;
-        let mut mesh = None;
+        // the state after the latest jump (None: no jump in this step)
+        let mut restart = None;
         while let Some(t_e) = self
             .locate_contact_changes
             .then(|| law.contact_change_s(state.t, t_end))
             .flatten()
         {
-            split = true;
             // up to just before the jump (the old pairs), then restart just after it
             let (before, after) = (t_e - 1e-9 * self.dt, (t_e + 1e-9 * self.dt).min(t_end));
             if before > state.t + near {
@@ -245,40 +261,30 @@ impl Newmark {
             }
             drift(state, after);
             set_time(plant, after);
-            mesh = Some(self.initial_acceleration(plant, law, state)?);
+            restart = Some(self.accelerate(plant, law, state)?);
             extra += 1;
             if after >= t_end {
                 break;
             }
         }
         set_time(plant, t_end);
-        if !split {
+        let Some(mut out) = restart else {
             return self.step(plant, law, state);
-        }
+        };
         if t_end - state.t > near {
-            let mut out = self
+            out = self
                 .with_step(plant, t_end - state.t)
                 .step(plant, law, state)?;
-            state.t = t_end;
-            out.iterations += extra;
-            return Ok(out);
-        }
-        // the jump within `near` of the end: the rest drifted, the end's state (and mesh)
-        // from the equations of motion with the new pairs
-        if state.t < t_end {
+        } else if state.t < t_end {
+            // the jump within `near` of the end: the rest drifted, the end's state (and mesh)
+            // from the equations of motion with the new pairs
             drift(state, t_end);
-            mesh = Some(self.initial_acceleration(plant, law, state)?);
+            out = self.accelerate(plant, law, state)?;
             extra += 1;
         }
-        let mesh = mesh.expect("a split step evaluates the mesh after its jump");
-        let b = plant.friction_directions(law);
         state.t = t_end;
-        Ok(StepOutput {
-            eps_d: dot(&plant.a, &state.q),
-            generalized_force: plant.generalized_force(&mesh, &b),
-            mesh,
-            iterations: extra,
-        })
+        out.iterations += extra;
+        Ok(out)
     }
 
     /// Advance `state` by one step. The mesh law is prepared for the new time first.
